@@ -1,0 +1,3 @@
+target_sources(counterpoise PRIVATE
+  hold_posture.cpp
+)

@@ -1,0 +1,31 @@
+configure_file(build_info.h.in ${CMAKE_BINARY_DIR}/generated/core/build_info.h @ONLY)
+
+target_sources(counterpoise PRIVATE
+  config.cpp
+  experiment.cpp
+  metrics.cpp
+  plugin_loader.cpp
+  random.cpp
+  registry.cpp
+  result_folder.cpp
+  runner.cpp
+  trace.cpp
+)
+
+# Headers a plugin builds against (installed by the SDK).
+set(COUNTERPOISE_PUBLIC_HEADERS
+  ${CMAKE_CURRENT_SOURCE_DIR}/balance_controller.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/config.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/errors.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/payload_estimator.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/plant.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/random.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/registry.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/types.h
+  PARENT_SCOPE)
+
+add_executable(counterpoise_cli cli/main.cpp)
+set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_compile_options(counterpoise_cli PRIVATE ${COUNTERPOISE_WARNINGS})
+target_link_libraries(counterpoise_cli PRIVATE counterpoise CLI11::CLI11 yaml-cpp)

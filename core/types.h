@@ -1,0 +1,118 @@
+// Plain data exchanged between plants, estimators and controllers.
+//
+// Nothing here knows about Simbody: a plugin sees only these structs, so the same estimator or
+// controller runs unchanged on a simulated plant or on a log recorded on a real robot.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+namespace counterpoise {
+
+/// Encoder readings of every actuated joint, in the order of PlantInfo::joint_names.
+struct JointState {
+  Eigen::VectorXd q;   ///< positions [rad or m]
+  Eigen::VectorXd qd;  ///< velocities [rad/s or m/s]
+};
+
+/// Position-servo targets, one per actuated joint, in the order of PlantInfo::joint_names.
+struct JointCommand {
+  Eigen::VectorXd q;   ///< position targets
+  Eigen::VectorXd qd;  ///< velocity targets (feed-forward for the servo's damping term)
+};
+
+/// A wrench at a point, in the axes of some frame: force [N] and torque [N·m].
+struct Wrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+};
+
+/// One 6-axis force/torque reading.
+///
+/// Convention for every F/T sensor: the wrench that the distal side (the parts beyond the sensor,
+/// away from the robot's root) exerts on the sensor, at the sensor origin, in sensor axes. A static
+/// mass m hanging below a sensor gives force = m·g (pointing down in sensor axes).
+struct ForceTorqueSample {
+  std::string sensor;  ///< name from PlantInfo::force_torque_sensors
+  Wrench wrench;
+};
+
+/// Pelvis IMU: orientation, angular velocity and specific force as an accelerometer reports them.
+struct ImuSample {
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< R_WB, body to world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();        ///< body axes [rad/s]
+  Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();          ///< body axes [m/s²], a − g
+};
+
+/// Zero-moment point on the ground plane, in world coordinates.
+struct Zmp {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< x, y [m]
+  double normal_force = 0.0;                            ///< total vertical ground force [N]
+  bool valid = false;                                   ///< false when the robot is not loaded on the ground
+};
+
+/// A wrist sample as a payload estimator consumes it (see docs/architecture.md).
+///
+/// wrench: what the parts beyond the sensor exert on it, at the sensor origin, sensor axes.
+/// gravity: the gravity vector in sensor axes [m/s²].
+/// accel: acceleration of the sensor origin in the world, expressed in sensor axes, gravity
+///        excluded (R_WSᵀ·p̈_S), [m/s²]. omega, alpha: angular velocity and acceleration of the
+///        sensor frame, sensor axes.
+struct WristSample {
+  double t = 0.0;
+  Wrench wrench;
+  Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d omega = Eigen::Vector3d::Zero();
+  Eigen::Vector3d alpha = Eigen::Vector3d::Zero();
+  bool has_motion = false;  ///< accel/omega/alpha were measured (false in a static-only log)
+};
+
+/// What an estimator believes the hand holds, beyond the known tool (eq. 6–7 of the paper).
+struct PayloadEstimate {
+  double mass = 0.0;                                  ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< CoM in the wrist-sensor frame [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about the CoM, sensor axes; if has_inertia
+  bool has_inertia = false;
+  Eigen::Vector3i com_observed = Eigen::Vector3i::Zero();  ///< 1 where that CoM axis was observed
+  bool valid = false;
+  /// Covariance of (mass, com_x, com_y, com_z); zero when the estimator gives none.
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
+  double confidence = 0.0;  ///< in [0, 1]: how much the estimator trusts this estimate
+};
+
+/// Everything a plant's sensors report at one control tick. No ground truth in here.
+struct SensorSnapshot {
+  double t = 0.0;
+  JointState joints;
+  ImuSample imu;
+  std::vector<ForceTorqueSample> force_torque;  ///< one per sensor, order of PlantInfo
+  Zmp zmp;                                      ///< measured ZMP, foot masses compensated
+  std::vector<WristSample> wrists;              ///< one per wrist sensor, order of PlantInfo
+
+  /// The reading of a named F/T sensor; throws std::out_of_range if there is none.
+  const ForceTorqueSample& ForceTorque(const std::string& name) const;
+};
+
+/// Ground truth, for evaluation and logging only. Never handed to estimators or controllers, except
+/// to a plugin that declares itself an oracle (the manifest then says so).
+struct GroundTruth {
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< whole-body CoM, held payload included
+  Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  ///< from contact forces
+  Eigen::Vector3d base_position = Eigen::Vector3d::Zero();
+  double payload_mass = 0.0;                              ///< held payload beyond the tool [kg]
+  Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  ///< in the wrist-sensor frame
+};
+
+/// Static facts about a plant, fixed when it is built.
+struct PlantInfo {
+  std::vector<std::string> joint_names;           ///< actuated joints
+  std::vector<std::string> force_torque_sensors;  ///< F/T sensor names
+  std::vector<std::string> wrist_sensors;         ///< subset used for payload estimation
+  Eigen::VectorXd initial_q;                      ///< initial posture, order of joint_names
+  double gravity = 9.81;                          ///< magnitude [m/s²]
+};
+
+}  // namespace counterpoise

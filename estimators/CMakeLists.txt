@@ -1,0 +1,3 @@
+target_sources(counterpoise PRIVATE
+  none_estimator.cpp
+)

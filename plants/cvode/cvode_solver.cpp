@@ -1,0 +1,138 @@
+#include "plants/cvode/cvode_solver.h"
+
+#include <cvode/cvode.h>
+#include <cvode/cvode_proj.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_version.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+namespace counterpoise {
+
+struct CvodeSolver::Impl {
+  int size = 0;
+  CvodeSolver::Rhs rhs;
+  CvodeSolver::Projection projection;
+  Options options;
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear_solver = nullptr;
+  void* memory = nullptr;
+  double t = 0.0;
+  std::string error;
+  std::vector<double> scratch;
+
+  static int EvalRhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    return self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot)) ? 0 : -1;
+  }
+
+  // CVODE asks for the correction that takes ycur onto the manifold.
+  static int Project(realtype t, N_Vector ycur, N_Vector corr, realtype, N_Vector, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    const double* y = N_VGetArrayPointer(ycur);
+    double* c = N_VGetArrayPointer(corr);
+    std::copy(y, y + self->size, self->scratch.begin());
+    if (!self->projection(t, self->scratch.data())) return -1;
+    for (int i = 0; i < self->size; ++i) c[i] = self->scratch[i] - y[i];
+    return 0;
+  }
+
+  static void ErrorHandler(int code, const char* module, const char* function, char* message,
+                           void* user) {
+    auto* self = static_cast<Impl*>(user);
+    self->error = std::string(module) + " " + function + " (" + std::to_string(code) + "): " + message;
+  }
+
+  void Check(int flag, const char* what) {
+    if (flag < 0) throw std::runtime_error(std::string("CVODE setup failed in ") + what + ": " + error);
+  }
+};
+
+CvodeSolver::CvodeSolver(int size, double t0, const double* y0, Rhs rhs, const Options& options,
+                         Projection projection)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.size = size;
+  m.rhs = std::move(rhs);
+  m.projection = std::move(projection);
+  m.options = options;
+  m.t = t0;
+  m.scratch.resize(size);
+  if (SUNContext_Create(nullptr, &m.context) != 0) throw std::runtime_error("SUNContext_Create failed");
+  m.y = N_VNew_Serial(size, m.context);
+  std::copy(y0, y0 + size, N_VGetArrayPointer(m.y));
+  m.memory = CVodeCreate(CV_BDF, m.context);
+  if (m.memory == nullptr) throw std::runtime_error("CVodeCreate failed");
+  m.Check(CVodeSetErrHandlerFn(m.memory, &Impl::ErrorHandler, &m), "CVodeSetErrHandlerFn");
+  m.Check(CVodeInit(m.memory, &Impl::EvalRhs, t0, m.y), "CVodeInit");
+  m.Check(CVodeSetUserData(m.memory, &m), "CVodeSetUserData");
+  m.Check(CVodeSStolerances(m.memory, options.relative_tolerance, options.absolute_tolerance),
+          "CVodeSStolerances");
+  m.matrix = SUNDenseMatrix(size, size, m.context);
+  m.linear_solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  if (m.matrix == nullptr || m.linear_solver == nullptr) {
+    throw std::runtime_error("CVODE dense linear solver could not be created");
+  }
+  m.Check(CVodeSetLinearSolver(m.memory, m.linear_solver, m.matrix), "CVodeSetLinearSolver");
+  m.Check(CVodeSetMaxNumSteps(m.memory, options.max_steps), "CVodeSetMaxNumSteps");
+  m.Check(CVodeSetMaxOrd(m.memory, options.max_order), "CVodeSetMaxOrd");
+  if (options.max_step > 0) m.Check(CVodeSetMaxStep(m.memory, options.max_step), "CVodeSetMaxStep");
+  if (m.projection) m.Check(CVodeSetProjFn(m.memory, &Impl::Project), "CVodeSetProjFn");
+}
+
+CvodeSolver::~CvodeSolver() {
+  Impl& m = *impl_;
+  if (m.memory) CVodeFree(&m.memory);
+  if (m.linear_solver) SUNLinSolFree(m.linear_solver);
+  if (m.matrix) SUNMatDestroy(m.matrix);
+  if (m.y) N_VDestroy(m.y);
+  if (m.context) SUNContext_Free(&m.context);
+}
+
+bool CvodeSolver::StepTo(double t_out, double* y) {
+  Impl& m = *impl_;
+  m.error.clear();
+  CVodeSetStopTime(m.memory, t_out);
+  realtype t_reached = m.t;
+  const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_NORMAL);
+  m.t = t_reached;
+  const double* data = N_VGetArrayPointer(m.y);
+  std::copy(data, data + m.size, y);
+  if (flag < 0) {
+    if (m.error.empty()) m.error = "CVode returned " + std::to_string(flag);
+    return false;
+  }
+  return true;
+}
+
+void CvodeSolver::Reinitialize(double t0, const double* y0) {
+  Impl& m = *impl_;
+  std::copy(y0, y0 + m.size, N_VGetArrayPointer(m.y));
+  m.t = t0;
+  m.Check(CVodeReInit(m.memory, t0, m.y), "CVodeReInit");
+}
+
+double CvodeSolver::time() const { return impl_->t; }
+
+long CvodeSolver::steps() const {
+  long n = 0;
+  CVodeGetNumSteps(impl_->memory, &n);
+  return n;
+}
+
+const std::string& CvodeSolver::error() const { return impl_->error; }
+
+std::string CvodeSolver::SundialsVersion() {
+  char version[32] = {};
+  SUNDIALSGetVersion(version, sizeof(version));
+  return version;
+}
+
+}  // namespace counterpoise

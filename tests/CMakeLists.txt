@@ -1,0 +1,47 @@
+include(GoogleTest)
+
+# Plugins the loader tests dlopen: a good one and one for each way a plugin can be broken.
+function(counterpoise_test_plugin name)
+  add_library(${name} MODULE plugins/${name}.cpp)
+  target_compile_definitions(${name} PRIVATE COUNTERPOISE_PLUGIN ${ARGN})
+  target_compile_options(${name} PRIVATE ${COUNTERPOISE_WARNINGS})
+  target_link_libraries(${name} PRIVATE counterpoise)
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_plugins)
+  list(APPEND COUNTERPOISE_TEST_PLUGINS ${name})
+  set(COUNTERPOISE_TEST_PLUGINS ${COUNTERPOISE_TEST_PLUGINS} PARENT_SCOPE)
+endfunction()
+
+counterpoise_test_plugin(good_plugin)
+counterpoise_test_plugin(duplicate_plugin)
+counterpoise_test_plugin(throwing_plugin)
+counterpoise_test_plugin(unresolved_plugin)
+counterpoise_test_plugin(wrong_version_plugin COUNTERPOISE_PLUGIN_API_VERSION=999)
+# Not a plugin: a shared library without the API-version symbol.
+add_library(not_a_plugin MODULE plugins/not_a_plugin.cpp)
+set_target_properties(not_a_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_plugins)
+
+add_executable(counterpoise_tests
+  unit/config_test.cpp
+  unit/experiment_test.cpp
+  unit/plugin_test.cpp
+  unit/random_test.cpp
+  unit/runner_test.cpp
+  unit/cli_test.cpp
+  unit/sundials_simbody_test.cpp
+)
+target_compile_options(counterpoise_tests PRIVATE ${COUNTERPOISE_WARNINGS})
+target_include_directories(counterpoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(counterpoise_tests PRIVATE
+  COUNTERPOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  COUNTERPOISE_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
+  COUNTERPOISE_CLI="$<TARGET_FILE:counterpoise_cli>")
+target_link_libraries(counterpoise_tests PRIVATE
+  counterpoise counterpoise_cvode counterpoise_simbody yaml-cpp nlohmann_json::nlohmann_json
+  GTest::gtest GTest::gmock GTest::gtest_main)
+add_dependencies(counterpoise_tests counterpoise_cli not_a_plugin ${COUNTERPOISE_TEST_PLUGINS})
+gtest_discover_tests(counterpoise_tests
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600)
+
+add_subdirectory(benchmarks)
