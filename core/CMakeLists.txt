@@ -4,13 +4,18 @@ target_sources(counterpoise PRIVATE
   config.cpp
   experiment.cpp
   metrics.cpp
+  model_description.cpp
   plugin_loader.cpp
   random.cpp
   registry.cpp
   result_folder.cpp
+  robot_description.cpp
   runner.cpp
   trace.cpp
 )
+target_compile_definitions(counterpoise PRIVATE COUNTERPOISE_MODEL_DIR="${CMAKE_SOURCE_DIR}/plants/models")
+# urdfdom's structure is read with the TinyXML it is built on (for document order and line numbers).
+target_link_libraries(counterpoise PRIVATE tinyxml)
 
 # Headers a plugin builds against (installed by the SDK).
 set(COUNTERPOISE_PUBLIC_HEADERS

@@ -132,4 +132,18 @@ RobotModel LoadRobotModel(const std::string& name_or_path);
 /// The folder of the built-in models (plants/models in the source tree or the install prefix).
 std::string BuiltinModelDir();
 
+/// Joint-name glob: `*` matches any run of characters, `?` any one character, the rest itself.
+bool MatchesGlob(const std::string& pattern, const std::string& text);
+
+/// The servo gains of a joint: the first entry of `servos` whose pattern matches; nullptr if none.
+const ServoGains* FindServoGains(const ModelDescription& description, const std::string& joint);
+
+/// The initial posture as joint positions in the order of `model.robot.actuated` (others 0).
+Eigen::VectorXd InitialPosture(const RobotModel& model);
+
+/// The root pose that stands the model in posture `q_actuated`: upright, the root above x = y = 0,
+/// and the lowest sole point on the floor z = 0 (or, when `initial_height` > 0, the pelvis at that
+/// height).
+Pose CalcStandingRootPose(const RobotModel& model, const Eigen::VectorXd& q_actuated);
+
 }  // namespace counterpoise

@@ -248,6 +248,11 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   } catch (const std::exception& e) {
     summary.status = "failed";
     summary.message = e.what();
+    // Half-written streams must not survive next to a manifest that says what happened.
+    std::error_code ec;
+    for (const auto& item : std::filesystem::directory_iterator(folder.dir(), ec)) {
+      if (item.path().extension() == ".tmp") std::filesystem::remove(item.path(), ec);
+    }
     manifest.Write(folder, "failed", e.what());
   }
   return summary;

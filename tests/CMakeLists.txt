@@ -28,6 +28,9 @@ add_executable(counterpoise_tests
   unit/runner_test.cpp
   unit/cli_test.cpp
   unit/sundials_simbody_test.cpp
+  unit/robot_description_test.cpp
+  unit/model_description_test.cpp
+  unit/stiction_contact_test.cpp
 )
 target_compile_options(counterpoise_tests PRIVATE ${COUNTERPOISE_WARNINGS})
 target_include_directories(counterpoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)

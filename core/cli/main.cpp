@@ -40,6 +40,35 @@ std::filesystem::path DefaultOutDir(const std::string& config_file) {
   return std::filesystem::path("results") / name.str();
 }
 
+std::string EscapeCell(std::string text) {
+  for (std::size_t i = 0; (i = text.find('|', i)) != std::string::npos; i += 2) text.replace(i, 1, "\\|");
+  return text;
+}
+
+// The key reference of docs/config.md is this output; a test keeps the two equal.
+template <class Interface>
+void PrintComponentsMarkdown(std::ostream& out) {
+  const auto& registry = GetRegistry<Interface>();
+  for (const auto& name : registry.Names()) {
+    const auto& entry = *registry.Find(name);
+    if (entry.origin != "built-in") continue;
+    out << "### " << ComponentTraits<Interface>::kKind << " `" << entry.name << "`\n\n"
+        << entry.description << ".\n\n";
+    const auto keys = entry.list_keys();
+    if (keys.empty()) {
+      out << "No keys.\n\n";
+      continue;
+    }
+    out << "| key (under `" << ComponentTraits<Interface>::kKind << "." << entry.name
+        << "`) | type | default | allowed | meaning |\n|---|---|---|---|---|\n";
+    for (const auto& key : keys) {
+      out << "| `" << key.key << "` | " << key.type << " | `" << EscapeCell(key.default_text) << "` | "
+          << EscapeCell(key.constraints) << " | " << EscapeCell(key.doc) << " |\n";
+    }
+    out << "\n";
+  }
+}
+
 template <class Interface>
 void PrintComponents(std::ostream& out) {
   const auto& registry = GetRegistry<Interface>();
@@ -84,6 +113,8 @@ int Main(int argc, char** argv) {
   validate->add_option("--set", overrides, "override a key")->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
 
   CLI::App* plugins = app.add_subcommand("plugins", "list every registered plant, estimator and controller");
+  bool markdown = false;
+  plugins->add_flag("--markdown", markdown, "print the built-ins' keys as the tables of docs/config.md");
 
   try {
     app.parse(argc, argv);
@@ -98,6 +129,12 @@ int Main(int argc, char** argv) {
     }
     LoadPluginsFromEnvironment();
 
+    if (*plugins && markdown) {
+      PrintComponentsMarkdown<Plant>(std::cout);
+      PrintComponentsMarkdown<PayloadEstimator>(std::cout);
+      PrintComponentsMarkdown<BalanceController>(std::cout);
+      return 0;
+    }
     if (*plugins) {
       PrintComponents<Plant>(std::cout);
       PrintComponents<PayloadEstimator>(std::cout);

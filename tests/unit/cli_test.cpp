@@ -119,3 +119,21 @@ TEST(Cli, RunWritesTheResultFolderAndIsReproducible) {
 
 }  // namespace
 }  // namespace counterpoise
+
+namespace counterpoise {
+namespace {
+
+// docs/config.md's key reference is generated; this keeps it from going stale.
+TEST(Docs, ConfigReferenceMatchesTheRegisteredKeys) {
+  const auto generated = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " plugins --markdown");
+  ASSERT_EQ(generated.exit_code, 0) << generated.output;
+  const std::string doc = testing::ReadText(testing::SourcePath("docs/config.md"));
+  const std::string marker = "<!-- Everything below is the output of `counterpoise plugins --markdown`";
+  const auto at = doc.find(marker);
+  ASSERT_NE(at, std::string::npos) << "docs/config.md lost its generated-section marker";
+  const auto body = doc.substr(doc.find('\n', at) + 2);
+  EXPECT_EQ(body, generated.output) << "docs/config.md is stale: run scripts/update-docs";
+}
+
+}  // namespace
+}  // namespace counterpoise

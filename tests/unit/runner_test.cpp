@@ -140,3 +140,27 @@ TEST(Trace, NumbersRoundTripExactly) {
 
 }  // namespace
 }  // namespace counterpoise
+
+namespace counterpoise {
+namespace {
+
+TEST(Runner, AFailedRunSaysSoAndLeavesNoResultThatLooksValid) {
+  const auto dir = testing::FreshDir("failed");
+  std::string text = std::string("plugins: [") + COUNTERPOISE_TEST_PLUGIN_DIR + "/good_plugin.so]\n" +
+                     testing::PendulumYaml(1.0);
+  text.replace(text.find("type: hold_posture"), 18, "type: test_throwing_controller");
+  const ExperimentConfig config = Load(dir, text);
+  const RunSummary summary = RunExperiment(config, {dir / "out", false, "", false});
+  EXPECT_EQ(summary.status, "failed");
+  EXPECT_EQ(summary.exit_code(), 1);
+  const auto manifest = ReadJson(dir / "out/manifest.json");
+  EXPECT_EQ(manifest["status"], "failed");
+  EXPECT_THAT(manifest["error"].get<std::string>(), HasSubstr("controller lost its mind"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/metrics.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/trace.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "out/trace.csv.tmp"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/config.resolved.yaml"));
+}
+
+}  // namespace
+}  // namespace counterpoise
