@@ -12,6 +12,7 @@ target_sources(counterpoise PRIVATE
   robot_description.cpp
   runner.cpp
   trace.cpp
+  zmp.cpp
 )
 target_compile_definitions(counterpoise PRIVATE COUNTERPOISE_MODEL_DIR="${CMAKE_SOURCE_DIR}/plants/models")
 # urdfdom's structure is read with the TinyXML it is built on (for document order and line numbers).

@@ -221,7 +221,10 @@ void ConfigReader::ReadScalar(const std::string& key_path, const YAML::Node& nod
   if (!choices.empty() && std::find(choices.begin(), choices.end(), v) == choices.end()) {
     Fail(key_path, node, spec.Constraints(), detail::DescribeNode(node));
   }
-  if (spec.is_path()) v = source_.ResolvePath(key_path, v).string();
+  const bool looks_like_path = v.find_first_of("/.") != std::string::npos;
+  if (spec.is_path() && !v.empty() && (!spec.is_name_or_path() || looks_like_path)) {
+    v = source_.ResolvePath(key_path, v).string();
+  }
   value = std::move(v);
 }
 

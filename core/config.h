@@ -75,10 +75,13 @@ class FieldSpec {
   FieldSpec& Required() { required_ = true; return *this; }
   /// A file-system path, resolved relative to the config file's folder.
   FieldSpec& Path() { path_ = true; return *this; }
+  /// A built-in name, or (when it contains '/' or a '.') a path resolved like Path().
+  FieldSpec& NameOrPath() { path_ = true; name_or_path_ = true; return *this; }
 
   const std::string& doc() const { return doc_; }
   bool required() const { return required_; }
   bool is_path() const { return path_; }
+  bool is_name_or_path() const { return name_or_path_; }
   const std::vector<std::string>& choices() const { return choices_; }
   /// Empty when `v` is allowed, otherwise what was expected (e.g. "a number >= 1").
   std::string CheckRange(double v) const;
@@ -92,6 +95,7 @@ class FieldSpec {
   std::vector<std::string> choices_;
   bool required_ = false;
   bool path_ = false;
+  bool name_or_path_ = false;
 };
 
 inline FieldSpec Doc(std::string doc) { return FieldSpec(std::move(doc)); }

@@ -230,6 +230,17 @@ class ModelChecker {
                      detail::FormatDouble(angle));
       }
     }
+    // Joints the posture leaves out start at 0, which must be allowed too.
+    for (int j : robot.actuated) {
+      const JointDescription& joint = robot.joints[j];
+      if (d.initial_posture.count(joint.name) == 0 && (0.0 < joint.lower || 0.0 > joint.upper)) {
+        reader_.Fail("initial_posture", posture.IsDefined() ? posture : root_,
+                     "an angle for joint " + Quote(joint.name) + ", whose limits [" +
+                         detail::FormatDouble(joint.lower) + ", " + detail::FormatDouble(joint.upper) +
+                         "] exclude the default 0",
+                     "none");
+      }
+    }
   }
 
  private:

@@ -244,7 +244,9 @@ urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std
     exception_text = e.what();
   }
   console_bridge::useOutputHandler(previous);
-  if (!model) {
+  // urdfdom sometimes reports an error and still returns a model (a mass that is not a number
+  // becomes 0): an error is an error either way.
+  if (!model || !log.text().empty()) {
     std::string why = log.text();
     if (!exception_text.empty()) why += (why.empty() ? "" : "; ") + exception_text;
     if (why.empty()) why = "urdfdom rejected it without a reason";

@@ -235,7 +235,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       wrist_csv[w]->Close();
       folder.Commit("wrist_" + info.wrist_sensors[w] + ".csv");
     }
-    const nlohmann::json metrics = ComputeMetrics(trace, status, config.duration);
+    const nlohmann::json metrics = ComputeMetrics(trace, status, info, config.duration);
     folder.WriteFile("metrics.json", metrics.dump(2) + "\n");
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -106,6 +106,15 @@ struct GroundTruth {
   Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  ///< in the wrist-sensor frame
 };
 
+/// A scheduled change of what the hand holds (the metrics need the schedule).
+struct PayloadEventInfo {
+  std::string name;
+  double time = 0.0;      ///< start [s]
+  double duration = 0.0;  ///< how long the weight takes to pass between the hand and the basket [s]
+  double mass = 0.0;      ///< [kg]
+  bool load = true;       ///< false: unload
+};
+
 /// Static facts about a plant, fixed when it is built.
 struct PlantInfo {
   std::vector<std::string> joint_names;           ///< actuated joints
@@ -113,6 +122,7 @@ struct PlantInfo {
   std::vector<std::string> wrist_sensors;         ///< subset used for payload estimation
   Eigen::VectorXd initial_q;                      ///< initial posture, order of joint_names
   double gravity = 9.81;                          ///< magnitude [m/s²]
+  std::vector<PayloadEventInfo> payload_events;   ///< in time order
 };
 
 }  // namespace counterpoise

@@ -28,6 +28,7 @@ add_executable(counterpoise_tests
   unit/runner_test.cpp
   unit/cli_test.cpp
   unit/sundials_simbody_test.cpp
+  unit/humanoid_plant_test.cpp
   unit/robot_description_test.cpp
   unit/model_description_test.cpp
   unit/stiction_contact_test.cpp

@@ -3,7 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -32,6 +34,51 @@ inline std::string ReadText(const std::filesystem::path& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// A trace.csv read back: its header and its rows of numbers.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+
+  int Column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i) {
+      if (header[i] == name) return static_cast<int>(i);
+    }
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+  double Last(const std::string& name) const { return rows.back()[Column(name)]; }
+  double At(std::size_t row, const std::string& name) const { return rows[row][Column(name)]; }
+  /// Mean of a column over t0 <= t <= t1.
+  double Mean(const std::string& name, double t0, double t1) const {
+    const int c = Column(name), t = Column("t");
+    double sum = 0;
+    int n = 0;
+    for (const auto& r : rows) {
+      if (r[t] >= t0 && r[t] <= t1) {
+        sum += r[c];
+        ++n;
+      }
+    }
+    return n ? sum / n : std::nan("");
+  }
+};
+
+inline CsvTable ReadCsv(const std::filesystem::path& path) {
+  CsvTable table;
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string cell; std::getline(hs, cell, ',');) table.header.push_back(cell);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream ls(line);
+    for (std::string cell; std::getline(ls, cell, ',');) row.push_back(std::stod(cell));
+    table.rows.push_back(std::move(row));
+  }
+  return table;
 }
 
 struct CommandResult {

@@ -1,0 +1,882 @@
+// `simbody_humanoid`: a position-controlled humanoid from a URDF, standing on compliant soles
+// that really stick, with 6-axis F/T sensors at wrists and ankles, a pelvis IMU, and payloads
+// put into and taken out of the basket at run time — the simulated world of the paper's
+// experiment (section IV).
+#include <Simbody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "core/model_description.h"
+#include "core/registry.h"
+#include "core/sensor_noise.h"
+#include "core/zmp.h"
+#include "plants/humanoid/stiction_contact.h"
+
+namespace counterpoise {
+namespace {
+
+using SimTK::Transform;
+using SimTK::Vec3;
+
+// --- Config --------------------------------------------------------------------------------------
+
+struct PayloadEventConfig {
+  double time = 0.0;
+  std::string name;
+  double mass = 0.5;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::string action = "load";
+  double duration = 0.5;
+
+  template <class A>
+  void Visit(A& a) {
+    a("time", time, Doc("when the hand starts to put the object in (or lift it out) [s]").Min(0).Required());
+    a("name", name, Doc("the object; an unload names an object loaded before").Required());
+    a("mass", mass, Doc("[kg]").Greater(0));
+    a("position", position, Doc("where it sits, relative to the basket point [m, basket link axes]"));
+    a("action", action, Doc("put in or take out").OneOf({"load", "unload"}).Required());
+    a("duration", duration,
+      Doc("how long its weight takes to pass between the placing hand and the basket; 0: at once [s]").Min(0));
+  }
+};
+
+// Empty when the schedule is consistent, else what is wrong with it.
+std::string CheckSchedule(const std::vector<PayloadEventConfig>& events) {
+  std::map<std::string, double> held_since;  // name -> end of its load
+  double last = -1.0;
+  for (std::size_t i = 0; i < events.size(); ++i) {
+    const auto& e = events[i];
+    const std::string where = "event " + std::to_string(i) + " ('" + e.name + "')";
+    if (e.time < last) return "events in time order, but " + where + " comes before the one above it";
+    last = e.time;
+    const bool held = held_since.count(e.name) > 0;
+    if (e.action == "load" && held) return "each object loaded once before it is unloaded; " + where + " is already held";
+    if (e.action == "unload" && !held) return "an unload of an object that is held; " + where + " is not";
+    if (e.action == "unload" && e.time < held_since[e.name]) {
+      return "an unload after its load has finished; " + where + " starts before that";
+    }
+    if (e.action == "load") held_since[e.name] = e.time + e.duration;
+    else held_since.erase(e.name);
+  }
+  return {};
+}
+
+struct PushConfig {
+  double start = 0.0;
+  double duration = 0.0;
+  double ramp = 0.0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+
+  template <class A>
+  void Visit(A& a) {
+    a("start", start, Doc("when the push on the pelvis begins [s]").Min(0));
+    a("duration", duration, Doc("how long it lasts [s]").Min(0));
+    a("ramp", ramp, Doc("time the force takes to grow to full strength, smoothly; 0: a step [s]").Min(0));
+    a("force", force, Doc("force at the pelvis origin, world axes [N]"));
+  }
+};
+
+struct HumanoidNoiseConfig {
+  NoiseConfig ft_force, ft_torque, encoder, encoder_velocity, gyro, accelerometer;
+
+  template <class A>
+  void Visit(A& a) {
+    a("ft_force", ft_force, Doc("every F/T sensor's force axes [N]"));
+    a("ft_torque", ft_torque, Doc("every F/T sensor's torque axes [N·m]"));
+    a("encoder", encoder, Doc("joint positions [rad]"));
+    a("encoder_velocity", encoder_velocity, Doc("joint velocities [rad/s]"));
+    a("gyro", gyro, Doc("IMU angular velocity [rad/s]"));
+    a("accelerometer", accelerometer, Doc("IMU specific force [m/s²]"));
+  }
+};
+
+struct FallConfig {
+  double outside_time = 0.2;
+  double lost_contact_time = 0.2;
+  double lift_height = 0.02;
+  double pelvis_drop = 0.25;
+
+  template <class A>
+  void Visit(A& a) {
+    a("outside_time", outside_time,
+      Doc("the CoM's ground projection outside the support polygon this long is a fall [s]").Greater(0));
+    a("lost_contact_time", lost_contact_time,
+      Doc("no sole touching the floor for this long is a fall (one foot lifted is not) [s]").Greater(0));
+    a("lift_height", lift_height,
+      Doc("a foot whose lowest sole point is higher than this no longer counts in the support polygon [m]").Greater(0));
+    a("pelvis_drop", pelvis_drop, Doc("the pelvis this far below its initial height is a fall [m]").Greater(0));
+  }
+};
+
+// Feet on a hard floor: with E = 1e9 and 1 cm spheres a standing robot sinks well under a
+// millimetre (a soft 2e6 floor lets it sink by centimetres and rock on it).
+StictionContactConfig HardFloor() {
+  StictionContactConfig c;
+  c.stiffness = 1e9;
+  return c;
+}
+
+struct HumanoidConfig {
+  std::string model = "mahru";
+  std::string integrator = "cpodes";
+  double accuracy = 1e-4;
+  double max_step = 0.0;
+  double sphere_radius = 0.01;
+  StictionContactConfig contact = HardFloor();
+  std::vector<ServoGains> servos;
+  std::vector<PayloadEventConfig> payloads;
+  PushConfig push;
+  HumanoidNoiseConfig noise;
+  FallConfig fall;
+
+  template <class A>
+  void Visit(A& a) {
+    a("model", model, Doc("a built-in model name (mahru, jvrc1) or a .urdf/.yaml path").NameOrPath());
+    a("integrator", integrator,
+      Doc("time integrator").OneOf({"rk_merson", "rk3", "semi_explicit_euler2", "cpodes"}));
+    a("accuracy", accuracy, Doc("integrator accuracy (relative tolerance)").Greater(0).Max(0.1));
+    a("max_step", max_step, Doc("largest integrator step; 0: no limit [s]").Min(0));
+    a("sphere_radius", sphere_radius, Doc("radius of the contact spheres at the sole points [m]").Greater(0));
+    a("contact", contact, Doc("sole contact with stiction (docs/contact.md)"));
+    a("servos", servos, Doc("servo gains that take precedence over the model's, by joint-name pattern"));
+    a("payloads", payloads, Doc("objects put into and taken out of the basket"));
+    a.Check(CheckSchedule(payloads).empty(), "payloads", CheckSchedule(payloads));
+    a("push", push, Doc("an external force on the pelvis"));
+    a("noise", noise, Doc("sensor noise"));
+    a("fall", fall, Doc("what counts as a fall"));
+  }
+};
+
+// --- Small helpers -------------------------------------------------------------------------------
+
+Vec3 ToSimTK(const Eigen::Vector3d& v) { return Vec3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d ToEigen(const Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+Transform ToSimTK(const Pose& pose) {
+  SimTK::Mat33 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = pose.rotation(r, c);
+  return Transform(SimTK::Rotation(m, true), ToSimTK(pose.translation));
+}
+
+Pose ToPose(const Transform& X) {
+  Pose pose;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) pose.rotation(r, c) = X.R()[r][c];
+  pose.translation = ToEigen(X.p());
+  return pose;
+}
+
+double SmoothStep(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * (3.0 - 2.0 * s);
+}
+
+// Andrew's monotone chain; returns the hull counter-clockwise.
+std::vector<Eigen::Vector2d> ConvexHull(std::vector<Eigen::Vector2d> p) {
+  if (p.size() < 3) return p;
+  std::sort(p.begin(), p.end(), [](const auto& a, const auto& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  std::vector<Eigen::Vector2d> hull(2 * p.size());
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p[i]) <= 0) --k;
+    hull[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], p[i - 1]) <= 0) --k;
+    hull[k++] = p[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+bool InsideConvexPolygon(const std::vector<Eigen::Vector2d>& hull, const Eigen::Vector2d& q) {
+  if (hull.size() < 3) return false;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const auto& a = hull[i];
+    const auto& b = hull[(i + 1) % hull.size()];
+    if ((b.x() - a.x()) * (q.y() - a.y()) - (b.y() - a.y()) * (q.x() - a.x()) < 0) return false;
+  }
+  return true;
+}
+
+// --- Force elements ------------------------------------------------------------------------------
+
+struct ServoJoint {
+  SimTK::MobilizedBody mobilizer;
+  double kp = 0, kd = 0, limit = 0;
+};
+
+// PD position servos on every actuated joint. The command lives in the State (a Measure
+// variable) so the system stays immutable and each run carries its own.
+class ServoForce : public SimTK::Force::Custom::Implementation {
+ public:
+  ServoForce(std::vector<ServoJoint> joints, const SimTK::Measure_<SimTK::Vector>::Variable& command)
+      : joints_(std::move(joints)), command_(command) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<Vec3>&,
+                 SimTK::Vector& mobility_forces) const override {
+    const SimTK::Vector& cmd = command_.getValue(state);
+    const int n = static_cast<int>(joints_.size());
+    for (int i = 0; i < n; ++i) {
+      const ServoJoint& j = joints_[i];
+      const double tau = j.kp * (cmd[i] - j.mobilizer.getOneQ(state, 0)) +
+                         j.kd * (cmd[n + i] - j.mobilizer.getOneU(state, 0));
+      j.mobilizer.applyOneMobilityForce(state, 0, std::clamp(tau, -j.limit, j.limit), mobility_forces);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  std::vector<ServoJoint> joints_;
+  SimTK::Measure_<SimTK::Vector>::Variable command_;
+};
+
+class PushForce : public SimTK::Force::Custom::Implementation {
+ public:
+  PushForce(const SimTK::MobilizedBody& body, const PushConfig& push) : body_(body), push_(push) {}
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
+    const double t = state.getTime();
+    if (t < push_.start || t >= push_.start + push_.duration) return;
+    const double scale = push_.ramp > 0 ? SmoothStep((t - push_.start) / push_.ramp) : 1.0;
+    body_.applyForceToBodyPoint(state, Vec3(0), scale * ToSimTK(push_.force), body_forces);
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  SimTK::MobilizedBody body_;
+  PushConfig push_;
+};
+
+struct PayloadTimeline {
+  double time = 0, duration = 0;
+  bool load = true;
+};
+
+struct PayloadBody {
+  std::string name;
+  double mass = 0;
+  Vec3 station{0};  // in the basket link's frame
+  SimTK::MobilizedBody body;
+  SimTK::Constraint::Weld park, basket;
+  Transform park_pose;
+  std::vector<PayloadTimeline> timeline;
+
+  // Fraction of the weight a placing (or lifting) hand carries at t: 1 → 0 while loading,
+  // 0 → 1 while unloading, 0 otherwise.
+  double Support(double t) const {
+    for (const auto& e : timeline) {
+      if (e.duration <= 0 || t < e.time || t >= e.time + e.duration) continue;
+      const double s = SmoothStep((t - e.time) / e.duration);
+      return e.load ? 1.0 - s : s;
+    }
+    return 0.0;
+  }
+};
+
+// The hand that places or lifts an object: an upward force on the payload that fades.
+class SupportForce : public SimTK::Force::Custom::Implementation {
+ public:
+  SupportForce(const std::vector<PayloadBody>* payloads, double gravity)
+      : payloads_(payloads), gravity_(gravity) {}
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
+                 SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
+    for (const auto& p : *payloads_) {
+      const double support = p.Support(state.getTime());
+      if (support <= 0 || p.basket.isDisabled(state)) continue;
+      p.body.applyBodyForce(state, SimTK::SpatialVec(Vec3(0), Vec3(0, 0, support * p.mass * gravity_)),
+                            body_forces);
+    }
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
+
+ private:
+  const std::vector<PayloadBody>* payloads_;  // owned by the plant, which outlives its system
+  double gravity_;
+};
+
+// --- The plant -----------------------------------------------------------------------------------
+
+struct Sensor {
+  std::string name;
+  int link = -1;
+  SimTK::MobilizedBody body;  // the distal link's body (the weld's child)
+  Transform X_BS;             // sensor frame in that body
+};
+
+struct Foot {
+  int link = -1;
+  int sensor = -1;            // index into sensors_
+  double mass_below = 0.0;    // the foot's own mass below its sensor
+  std::vector<int> spheres;   // indices into the contact element
+  SimTK::MobilizedBody body;
+};
+
+class HumanoidPlant;
+
+class HumanoidSimulation final : public PlantSimulation {
+ public:
+  HumanoidSimulation(const HumanoidPlant& plant, const RandomStreams& random);
+
+  double time() const override { return integrator_->getTime(); }
+  PlantStatus AdvanceTo(double t) override;
+  SensorSnapshot Sense() override;
+  void Command(const JointCommand& command) override;
+  GroundTruth Truth() override;
+  void AppendTrace(std::vector<double>* row) override;
+
+ private:
+  void ApplySwitch(std::size_t payload, bool load);
+  std::optional<PlantStatus> CheckFall(const SimTK::State& state);
+
+  const HumanoidPlant& plant_;
+  std::unique_ptr<SimTK::Integrator> integrator_;
+  struct Switch {
+    double time;
+    std::size_t payload;
+    bool load;
+  };
+  std::vector<Switch> switches_;
+  std::size_t next_switch_ = 0;
+  std::vector<NoiseSource> ft_force_noise_, ft_torque_noise_;
+  NoiseSource encoder_noise_, velocity_noise_, gyro_noise_, accel_noise_;
+  double outside_since_ = -1.0;
+  double lost_since_ = -1.0;
+  double initial_pelvis_z_ = 0.0;
+  SimTK::Vector command_;
+  SimTK::Vector_<SimTK::SpatialVec> reactions_;
+  Eigen::Vector3d initial_feet_[2];
+};
+
+class HumanoidPlant final : public Plant {
+ public:
+  using Config = HumanoidConfig;
+
+  explicit HumanoidPlant(const Config& config)
+      : config_(config), model_(LoadRobotModel(config.model)), matter_(system_), forces_(system_) {
+    const RobotDescription& robot = model_.robot;
+    const ModelDescription& desc = model_.description;
+    system_.setUseUniformBackground(true);
+    SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, kGravity);
+
+    // Sensors by distal link.
+    std::map<int, Transform> sensor_mounts;
+    for (const auto& s : desc.sensors) {
+      Sensor sensor;
+      sensor.name = s.name;
+      sensor.link = robot.FindLink(s.link);
+      sensor.X_BS = ToSimTK(Pose::FromXyzRpy(s.position, s.rpy));
+      sensor_mounts[sensor.link] = sensor.X_BS;
+      sensors_.push_back(sensor);
+    }
+
+    // The tree, root first: the URDF's joints in an order where every parent comes first.
+    link_body_.resize(robot.links.size());
+    link_body_[robot.root_link] =
+        SimTK::MobilizedBody::Free(matter_.Ground(), Transform(), MakeBody(robot.root_link), Transform());
+    std::vector<int> stack = {robot.root_link};
+    std::vector<SimTK::MobilizedBody> joint_mobilizer(robot.joints.size());
+    while (!stack.empty()) {
+      const int link = stack.back();
+      stack.pop_back();
+      for (auto it = robot.links[link].child_joints.rbegin(); it != robot.links[link].child_joints.rend(); ++it) {
+        const JointDescription& joint = robot.joints[*it];
+        joint_mobilizer[*it] = AddJoint(joint, sensor_mounts);
+        stack.push_back(joint.child_link);
+      }
+    }
+    for (auto& sensor : sensors_) sensor.body = link_body_[sensor.link];
+
+    // Servos, in the order of the actuated joints.
+    std::vector<ServoJoint> servo_joints;
+    for (int j : robot.actuated) {
+      const std::string& name = robot.joints[j].name;
+      const ServoGains* gains = nullptr;
+      for (const auto& g : config.servos) {
+        if (MatchesGlob(g.pattern, name)) {
+          gains = &g;
+          break;
+        }
+      }
+      if (gains == nullptr) gains = FindServoGains(desc, name);
+      CP_CHECK(gains != nullptr, "model loading guarantees servo gains for " + name);
+      servo_joints.push_back({joint_mobilizer[j], gains->kp, gains->kd, gains->torque_limit});
+      actuated_mobilizers_.push_back(joint_mobilizer[j]);
+    }
+    const int n = static_cast<int>(robot.actuated.size());
+    command_ = SimTK::Measure_<SimTK::Vector>::Variable(forces_, SimTK::Stage::Dynamics, SimTK::Vector(2 * n, 0.0));
+    SimTK::Force::Custom(forces_, new ServoForce(servo_joints, command_));
+    pelvis_ = link_body_[robot.FindLink(desc.pelvis_link)];
+    imu_link_ = robot.FindLink(desc.imu_link.empty() ? desc.pelvis_link : desc.imu_link);
+    imu_ = link_body_[imu_link_];
+    if (config.push.duration > 0) SimTK::Force::Custom(forces_, new PushForce(pelvis_, config.push));
+
+    // Feet and their contact spheres.
+    std::vector<ContactSphere> spheres;
+    for (const auto& f : desc.feet) {
+      Foot foot;
+      foot.link = robot.FindLink(f.link);
+      foot.body = link_body_[foot.link];
+      foot.mass_below = CalcSubtreeMass(robot, foot.link);
+      for (std::size_t s = 0; s < sensors_.size(); ++s) {
+        if (sensors_[s].link == foot.link) foot.sensor = static_cast<int>(s);
+      }
+      for (const auto& p : f.sole_points) {
+        foot.spheres.push_back(static_cast<int>(spheres.size()));
+        spheres.push_back({foot.body.getMobilizedBodyIndex(), ToSimTK(p) + Vec3(0, 0, config.sphere_radius),
+                           config.sphere_radius});
+      }
+      feet_.push_back(foot);
+    }
+    contact_ = std::make_unique<StictionContact>(system_, spheres, config.contact);
+
+    // Payload bodies, parked far away until an event puts them in the basket.
+    const int basket_link = robot.FindLink(desc.payload_hand.link);
+    basket_body_ = link_body_[basket_link];
+    basket_point_ = ToSimTK(desc.payload_hand.basket);
+    for (std::size_t sensor = 0; sensor < sensors_.size(); ++sensor) {
+      if (sensors_[sensor].name == desc.payload_hand.sensor) payload_sensor_ = static_cast<int>(sensor);
+    }
+    for (const auto& e : config.payloads) {
+      auto it = std::find_if(payloads_.begin(), payloads_.end(), [&](const PayloadBody& p) { return p.name == e.name; });
+      if (it == payloads_.end()) {
+        PayloadBody p;
+        p.name = e.name;
+        p.mass = e.mass;
+        p.station = basket_point_ + ToSimTK(e.position);
+        const double r = 0.04;  // a small solid ball: its own inertia hardly matters
+        SimTK::Body::Rigid body(SimTK::MassProperties(e.mass, Vec3(0), e.mass * SimTK::UnitInertia::sphere(r)));
+        p.body = SimTK::MobilizedBody::Free(matter_.Ground(), Transform(), body, Transform());
+        p.park_pose = Transform(Vec3(100.0 + 2.0 * static_cast<double>(payloads_.size()), 0, 1));
+        p.park = SimTK::Constraint::Weld(matter_.Ground(), p.park_pose, p.body, Transform());
+        p.basket = SimTK::Constraint::Weld(basket_body_, Transform(p.station), p.body, Transform());
+        p.basket.setDisabledByDefault(true);
+        payloads_.push_back(p);
+        it = payloads_.end() - 1;
+      }
+      it->timeline.push_back({e.time, e.duration, e.action == "load"});
+      info_.payload_events.push_back({e.name, e.time, e.duration, it->mass, e.action == "load"});
+    }
+    SimTK::Force::Custom(forces_, new SupportForce(&payloads_, kGravity));
+
+    system_.realizeTopology();
+
+    // The default state: standing in the initial posture, the soles on the floor.
+    initial_q_ = InitialPosture(model_);
+    SimTK::State& state = system_.updDefaultState();
+    // The spheres' lowest points are the sole points, so standing the soles on the floor makes
+    // every sphere just touch it.
+    link_body_[robot.root_link].setQToFitTransform(state, ToSimTK(CalcStandingRootPose(model_, initial_q_)));
+    for (int i = 0; i < n; ++i) actuated_mobilizers_[i].setOneQ(state, 0, initial_q_[i]);
+    for (auto& p : payloads_) p.body.setQToFitTransform(state, p.park_pose);
+    SimTK::Vector cmd(2 * n, 0.0);
+    for (int i = 0; i < n; ++i) cmd[i] = initial_q_[i];
+    system_.realize(state, SimTK::Stage::Model);
+    command_.setValue(state, cmd);
+    system_.realize(state, SimTK::Stage::Position);
+    contact_->ResetAnchors(state);
+
+    for (int j : robot.actuated) info_.joint_names.push_back(robot.joints[j].name);
+    for (const auto& s : sensors_) info_.force_torque_sensors.push_back(s.name);
+    if (payload_sensor_ >= 0) info_.wrist_sensors.push_back(sensors_[payload_sensor_].name);
+    info_.initial_q = initial_q_;
+    info_.gravity = kGravity;
+  }
+
+  const PlantInfo& info() const override { return info_; }
+
+  std::vector<std::string> TraceColumns() const override {
+    return {"true_com_x",          "true_com_y",          "true_com_z",        "true_zmp_x",
+            "true_zmp_y",          "true_pelvis_x",       "true_pelvis_y",     "true_pelvis_z",
+            "true_payload_mass",   "true_payload_com_x",  "true_payload_com_y", "true_payload_com_z",
+            "true_basket_x",       "true_basket_y",       "true_foot_left_x",  "true_foot_left_y",
+            "true_foot_right_x",   "true_foot_right_y",   "ankle_fz_sum",      "true_contact_points"};
+  }
+
+  std::unique_ptr<PlantSimulation> Start(const RandomStreams& random) const override {
+    return std::make_unique<HumanoidSimulation>(*this, random);
+  }
+
+  static constexpr double kGravity = 9.81;
+
+  const Config& config() const { return config_; }
+  const RobotModel& model() const { return model_; }
+  const SimTK::MultibodySystem& system() const { return system_; }
+  const SimTK::SimbodyMatterSubsystem& matter() const { return matter_; }
+  const StictionContact& contact() const { return *contact_; }
+  const std::vector<Sensor>& sensors() const { return sensors_; }
+  const std::vector<Foot>& feet() const { return feet_; }
+  const std::vector<PayloadBody>& payloads() const { return payloads_; }
+  const std::vector<SimTK::MobilizedBody>& actuated() const { return actuated_mobilizers_; }
+  const std::vector<SimTK::MobilizedBody>& link_bodies() const { return link_body_; }
+  const SimTK::MobilizedBody& pelvis() const { return pelvis_; }
+  const SimTK::MobilizedBody& imu() const { return imu_; }
+  const SimTK::MobilizedBody& basket_body() const { return basket_body_; }
+  const Vec3& basket_point() const { return basket_point_; }
+  int payload_sensor() const { return payload_sensor_; }
+  int imu_link() const { return imu_link_; }
+  const SimTK::Measure_<SimTK::Vector>::Variable& command() const { return command_; }
+
+ private:
+  SimTK::Body::Rigid MakeBody(int link) const {
+    const auto& inertial = model_.robot.links[link].inertial;
+    if (!inertial || inertial->mass <= 0) return SimTK::Body::Rigid(SimTK::MassProperties(0, Vec3(0), SimTK::Inertia(0)));
+    SimTK::Mat33 I;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) I(r, c) = inertial->inertia(r, c);
+    const Vec3 com = ToSimTK(inertial->com);
+    return SimTK::Body::Rigid(SimTK::MassProperties(
+        inertial->mass, com, SimTK::Inertia(I).shiftFromMassCenter(com, inertial->mass)));
+  }
+
+  // Adds the mobilizer of `joint`. For a link with an F/T sensor on its inboard joint the joint
+  // moves a massless mount, and the link is welded to the mount at the sensor frame: the weld's
+  // reaction is what the sensor measures.
+  SimTK::MobilizedBody AddJoint(const JointDescription& joint, const std::map<int, Transform>& sensor_mounts) {
+    SimTK::MobilizedBody& parent = link_body_[joint.parent_link];
+    const Transform X_PJ = ToSimTK(joint.origin);
+    const auto mount = sensor_mounts.find(joint.child_link);
+    const bool has_sensor = mount != sensor_mounts.end();
+    SimTK::Body child_body = has_sensor ? SimTK::Body(SimTK::Body::Massless()) : SimTK::Body(MakeBody(joint.child_link));
+    SimTK::MobilizedBody moved;
+    const SimTK::UnitVec3 axis(ToSimTK(joint.axis));
+    switch (joint.type) {
+      case JointType::kRevolute:
+      case JointType::kContinuous: {
+        const Transform X_axis(SimTK::Rotation(axis, SimTK::ZAxis));
+        moved = SimTK::MobilizedBody::Pin(parent, X_PJ * X_axis, child_body, X_axis);
+        break;
+      }
+      case JointType::kPrismatic: {
+        const Transform X_axis(SimTK::Rotation(axis, SimTK::XAxis));
+        moved = SimTK::MobilizedBody::Slider(parent, X_PJ * X_axis, child_body, X_axis);
+        break;
+      }
+      case JointType::kFixed:
+        moved = SimTK::MobilizedBody::Weld(parent, X_PJ, child_body, Transform());
+        break;
+    }
+    if (has_sensor) {
+      link_body_[joint.child_link] =
+          SimTK::MobilizedBody::Weld(moved, mount->second, MakeBody(joint.child_link), mount->second);
+    } else {
+      link_body_[joint.child_link] = moved;
+    }
+    return moved;
+  }
+
+  Config config_;
+  RobotModel model_;
+  SimTK::MultibodySystem system_;
+  SimTK::SimbodyMatterSubsystem matter_;
+  SimTK::GeneralForceSubsystem forces_;
+  std::unique_ptr<StictionContact> contact_;
+  std::vector<SimTK::MobilizedBody> link_body_;
+  std::vector<SimTK::MobilizedBody> actuated_mobilizers_;
+  std::vector<Sensor> sensors_;
+  std::vector<Foot> feet_;
+  std::vector<PayloadBody> payloads_;
+  SimTK::MobilizedBody pelvis_, imu_, basket_body_;
+  Vec3 basket_point_{0};
+  int payload_sensor_ = -1;
+  int imu_link_ = -1;
+  SimTK::Measure_<SimTK::Vector>::Variable command_;
+  Eigen::VectorXd initial_q_;
+  PlantInfo info_;
+};
+
+// --- The run -------------------------------------------------------------------------------------
+
+std::unique_ptr<SimTK::Integrator> MakeIntegrator(const std::string& name, const SimTK::System& system) {
+  if (name == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(system);
+  if (name == "semi_explicit_euler2") return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
+  if (name == "cpodes") return std::make_unique<SimTK::CPodesIntegrator>(system);
+  return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+}
+
+HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomStreams& random)
+    : plant_(plant),
+      integrator_(MakeIntegrator(plant.config().integrator, plant.system())),
+      encoder_noise_(plant.config().noise.encoder, random.Stream("encoder")),
+      velocity_noise_(plant.config().noise.encoder_velocity, random.Stream("encoder_velocity")),
+      gyro_noise_(plant.config().noise.gyro, random.Stream("imu.gyro")),
+      accel_noise_(plant.config().noise.accelerometer, random.Stream("imu.accelerometer")) {
+  for (const auto& s : plant.sensors()) {
+    ft_force_noise_.emplace_back(plant.config().noise.ft_force, random.Stream("ft." + s.name + ".force"));
+    ft_torque_noise_.emplace_back(plant.config().noise.ft_torque, random.Stream("ft." + s.name + ".torque"));
+  }
+  for (std::size_t i = 0; i < plant.payloads().size(); ++i) {
+    for (const auto& e : plant.payloads()[i].timeline) {
+      switches_.push_back({e.load ? e.time : e.time + e.duration, i, e.load});
+    }
+  }
+  std::stable_sort(switches_.begin(), switches_.end(), [](const Switch& a, const Switch& b) { return a.time < b.time; });
+
+  const auto& c = plant.config();
+  integrator_->setAccuracy(c.accuracy);
+  if (c.max_step > 0) integrator_->setMaximumStepSize(c.max_step);
+  integrator_->setReturnEveryInternalStep(false);
+  SimTK::State state = plant.system().getDefaultState();
+  integrator_->initialize(state);
+  const SimTK::State& s = integrator_->getState();
+  plant.system().realize(s, SimTK::Stage::Position);
+  initial_pelvis_z_ = plant.pelvis().getBodyOriginLocation(s)[2];
+  for (std::size_t f = 0; f < plant.feet().size() && f < 2; ++f) {
+    initial_feet_[f] = ToEigen(plant.feet()[f].body.getBodyOriginLocation(s));
+  }
+  command_ = plant.command().getValue(s);
+}
+
+void HumanoidSimulation::ApplySwitch(std::size_t index, bool load) {
+  const PayloadBody& p = plant_.payloads()[index];
+  SimTK::State& state = integrator_->updAdvancedState();
+  plant_.system().realize(state, SimTK::Stage::Velocity);
+  if (load) {
+    // Into the basket: take the basket point's pose and velocity, then weld it there.
+    const Transform X_GB = plant_.basket_body().getBodyTransform(state);
+    const SimTK::SpatialVec V_GB = plant_.basket_body().getBodyVelocity(state);
+    const Vec3 r = X_GB.R() * p.station;
+    p.body.setQToFitTransform(state, Transform(X_GB.R(), X_GB.p() + r));
+    p.body.setUToFitVelocity(state, SimTK::SpatialVec(V_GB[0], V_GB[1] + V_GB[0] % r));
+    p.park.disable(state);
+    p.basket.enable(state);
+  } else {
+    p.basket.disable(state);
+    p.park.enable(state);
+    p.body.setQToFitTransform(state, p.park_pose);
+    p.body.setUToFitVelocity(state, SimTK::SpatialVec(Vec3(0), Vec3(0)));
+  }
+  plant_.system().realize(state, SimTK::Stage::Instance);
+  plant_.system().project(state, plant_.config().accuracy / 10);
+  integrator_->reinitialize(SimTK::Stage::Instance, false);
+}
+
+PlantStatus HumanoidSimulation::AdvanceTo(double t) {
+  try {
+    while (true) {
+      const bool switch_due = next_switch_ < switches_.size() && switches_[next_switch_].time <= t;
+      const double target = switch_due ? switches_[next_switch_].time : t;
+      // After a reinitialize the next stepTo may return without advancing: loop to the target.
+      while (integrator_->getTime() < target) integrator_->stepTo(target);
+      if (!switch_due) break;
+      ApplySwitch(switches_[next_switch_].payload, switches_[next_switch_].load);
+      ++next_switch_;
+    }
+  } catch (const std::exception& e) {
+    return {Outcome::kIntegratorFailed, integrator_->getTime(), e.what()};
+  }
+  if (auto fall = CheckFall(integrator_->getState())) return *fall;
+  return {Outcome::kCompleted, integrator_->getTime(), {}};
+}
+
+std::optional<PlantStatus> HumanoidSimulation::CheckFall(const SimTK::State& state) {
+  const auto& fall = plant_.config().fall;
+  const double t = state.getTime();
+  plant_.system().realize(state, SimTK::Stage::Dynamics);
+  const double pelvis_z = plant_.pelvis().getBodyOriginLocation(state)[2];
+  if (pelvis_z < initial_pelvis_z_ - fall.pelvis_drop) {
+    return PlantStatus{Outcome::kFell, t, "the pelvis dropped more than fall.pelvis_drop"};
+  }
+  // Support polygon: the sole points of every foot that is on the floor or hardly above it. A foot
+  // lifted by a few millimetres while the robot leans on the other one (a sideways push) still
+  // bounds where the robot can roll back to; a foot well off the floor does not.
+  const auto& forces = plant_.contact().GetPointForces(state);
+  std::vector<Eigen::Vector2d> support;
+  bool any_contact = false;
+  for (const Foot& foot : plant_.feet()) {
+    double lowest = 1e9;
+    for (int s : foot.spheres) {
+      any_contact |= forces[s].touching;
+      lowest = std::min(lowest, -forces[s].penetration);
+    }
+    if (lowest > fall.lift_height) continue;
+    for (int s : foot.spheres) support.emplace_back(forces[s].point[0], forces[s].point[1]);
+  }
+  lost_since_ = any_contact ? -1.0 : (lost_since_ < 0 ? t : lost_since_);
+  if (lost_since_ >= 0 && t - lost_since_ > fall.lost_contact_time) {
+    return PlantStatus{Outcome::kFell, t, "the soles lost all contact with the floor"};
+  }
+  const Eigen::Vector3d com = Truth().com;
+  const bool outside = !InsideConvexPolygon(ConvexHull(support), com.head<2>());
+  outside_since_ = outside ? (outside_since_ < 0 ? t : outside_since_) : -1.0;
+  if (outside_since_ >= 0 && t - outside_since_ > fall.outside_time) {
+    return PlantStatus{Outcome::kFell, t, "the CoM's ground projection stayed outside the support polygon"};
+  }
+  return std::nullopt;
+}
+
+SensorSnapshot HumanoidSimulation::Sense() {
+  const SimTK::State& state = integrator_->getState();
+  const auto& system = plant_.system();
+  system.realize(state, SimTK::Stage::Acceleration);
+  plant_.matter().calcMobilizerReactionForces(state, reactions_);
+  SensorSnapshot s;
+  s.t = state.getTime();
+  const auto& actuated = plant_.actuated();
+  const int n = static_cast<int>(actuated.size());
+  s.joints.q.resize(n);
+  s.joints.qd.resize(n);
+  for (int i = 0; i < n; ++i) {
+    s.joints.q[i] = encoder_noise_.Apply(actuated[i].getOneQ(state, 0));
+    s.joints.qd[i] = velocity_noise_.Apply(actuated[i].getOneU(state, 0));
+  }
+
+  // F/T sensors: the weld's reaction is what the parent applies to the distal link; the sensor
+  // reports the opposite, the distal side's wrench on it, in its own axes.
+  std::vector<Pose> sensor_poses;
+  for (std::size_t i = 0; i < plant_.sensors().size(); ++i) {
+    const Sensor& sensor = plant_.sensors()[i];
+    const SimTK::SpatialVec& reaction = reactions_[sensor.body.getMobilizedBodyIndex()];
+    const Transform X_GS = sensor.body.getBodyTransform(state) * sensor.X_BS;
+    const Vec3 force = ~X_GS.R() * (-reaction[1]);
+    const Vec3 torque = ~X_GS.R() * (-reaction[0]);
+    ForceTorqueSample sample;
+    sample.sensor = sensor.name;
+    for (int k = 0; k < 3; ++k) {
+      sample.wrench.force[k] = ft_force_noise_[i].Apply(force[k]);
+      sample.wrench.torque[k] = ft_torque_noise_[i].Apply(torque[k]);
+    }
+    s.force_torque.push_back(sample);
+    sensor_poses.push_back(ToPose(X_GS));
+  }
+
+  // Measured ZMP from the ankle sensors, each foot's own weight taken off.
+  std::vector<AnkleSensorReading> ankles;
+  for (const Foot& foot : plant_.feet()) {
+    if (foot.sensor < 0) continue;
+    AnkleSensorReading a;
+    a.wrench = s.force_torque[foot.sensor].wrench;
+    a.sensor_in_world = sensor_poses[foot.sensor];
+    a.foot_mass = foot.mass_below;
+    a.foot_com = ToEigen(foot.body.findMassCenterLocationInGround(state));
+    ankles.push_back(a);
+  }
+  s.zmp = CalcZmpFromAnkleSensors(ankles, Eigen::Vector3d(0, 0, -HumanoidPlant::kGravity));
+
+  // Pelvis IMU.
+  const SimTK::MobilizedBody& imu = plant_.imu();
+  const SimTK::Rotation& R = imu.getBodyRotation(state);
+  const SimTK::Quaternion quat = R.convertRotationToQuaternion();
+  s.imu.orientation = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]);
+  const Vec3 w = ~R * imu.getBodyAngularVelocity(state);
+  const Vec3 a = ~R * (imu.getBodyOriginAcceleration(state) - Vec3(0, 0, -HumanoidPlant::kGravity));
+  for (int k = 0; k < 3; ++k) {
+    s.imu.angular_velocity[k] = gyro_noise_.Apply(w[k]);
+    s.imu.specific_force[k] = accel_noise_.Apply(a[k]);
+  }
+
+  // The payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
+  // orientation and the measured joint angles (forward kinematics of the robot description).
+  if (plant_.payload_sensor() >= 0) {
+    const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
+    const auto& robot = plant_.model().robot;
+    const std::vector<Pose> poses = CalcLinkPoses(robot, s.joints.q);  // root at the origin
+    const Eigen::Matrix3d R_W_root =
+        s.imu.orientation.toRotationMatrix() * poses[plant_.imu_link()].rotation.transpose();
+    const Eigen::Matrix3d R_WS = R_W_root * (poses[sensor.link] * ToPose(sensor.X_BS)).rotation;
+    WristSample wrist;
+    wrist.t = s.t;
+    wrist.wrench = s.force_torque[plant_.payload_sensor()].wrench;
+    wrist.gravity = R_WS.transpose() * Eigen::Vector3d(0, 0, -HumanoidPlant::kGravity);
+    s.wrists.push_back(wrist);
+  }
+  return s;
+}
+
+void HumanoidSimulation::Command(const JointCommand& command) {
+  const int n = static_cast<int>(plant_.actuated().size());
+  bool changed = false;
+  for (int i = 0; i < n; ++i) {
+    const double q = command.q[i];
+    const double qd = command.qd.size() == n ? command.qd[i] : 0.0;
+    changed |= command_[i] != q || command_[n + i] != qd;
+    command_[i] = q;
+    command_[n + i] = qd;
+  }
+  if (!changed) return;
+  SimTK::State& state = integrator_->updAdvancedState();
+  plant_.command().setValue(state, command_);
+  // The servo torques jump: the integrator must not reuse derivatives from before the change.
+  integrator_->reinitialize(SimTK::Stage::Dynamics, false);
+}
+
+GroundTruth HumanoidSimulation::Truth() {
+  const SimTK::State& state = integrator_->getState();
+  plant_.system().realize(state, SimTK::Stage::Dynamics);
+  GroundTruth truth;
+  // Whole-body CoM over the robot's own bodies and the payloads actually held (a parked payload
+  // is a body of the system too, far away).
+  double mass = 0;
+  Vec3 moment(0);
+  for (const auto& body : plant_.link_bodies()) {
+    const double m = body.getBodyMass(state);
+    mass += m;
+    moment += m * body.findMassCenterLocationInGround(state);
+  }
+  double payload_mass = 0;
+  Vec3 payload_moment(0);
+  for (const auto& p : plant_.payloads()) {
+    if (p.basket.isDisabled(state)) continue;
+    payload_mass += p.mass;
+    payload_moment += p.mass * p.body.getBodyOriginLocation(state);
+  }
+  const Vec3 com = (moment + payload_moment) / (mass + payload_mass);
+  truth.com = ToEigen(com);
+
+  Vec3 force(0), zmp_moment(0);
+  for (const auto& f : plant_.contact().GetPointForces(state)) {
+    force += f.force;
+    zmp_moment += f.point % f.force;
+  }
+  if (force[2] > 1e-6) truth.zmp = Eigen::Vector2d(-zmp_moment[1] / force[2], zmp_moment[0] / force[2]);
+  truth.base_position = ToEigen(plant_.pelvis().getBodyOriginLocation(state));
+  truth.payload_mass = payload_mass;
+  if (payload_mass > 0 && plant_.payload_sensor() >= 0) {
+    const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
+    const Transform X_GS = sensor.body.getBodyTransform(state) * sensor.X_BS;
+    truth.payload_com = ToEigen(~X_GS * (payload_moment / payload_mass));
+  }
+  return truth;
+}
+
+void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
+  const GroundTruth truth = Truth();
+  const SimTK::State& state = integrator_->getState();
+  const Vec3 basket = plant_.basket_body().findStationLocationInGround(state, plant_.basket_point());
+  Eigen::Vector2d feet[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  for (std::size_t f = 0; f < plant_.feet().size() && f < 2; ++f) {
+    feet[f] = ToEigen(plant_.feet()[f].body.getBodyOriginLocation(state)).head<2>();
+  }
+  // The sum of the ankle sensors' vertical forces, world axes.
+  plant_.system().realize(state, SimTK::Stage::Acceleration);
+  plant_.matter().calcMobilizerReactionForces(state, reactions_);
+  double fz = 0;
+  for (const Foot& foot : plant_.feet()) {
+    if (foot.sensor >= 0) fz -= reactions_[plant_.sensors()[foot.sensor].body.getMobilizedBodyIndex()][1][2];
+  }
+  int touching = 0;
+  for (const auto& f : plant_.contact().GetPointForces(state)) touching += f.touching;
+  row->insert(row->end(), {truth.com.x(), truth.com.y(), truth.com.z(), truth.zmp.x(), truth.zmp.y(),
+                           truth.base_position.x(), truth.base_position.y(), truth.base_position.z(),
+                           truth.payload_mass, truth.payload_com.x(), truth.payload_com.y(),
+                           truth.payload_com.z(), basket[0], basket[1], feet[0].x(), feet[0].y(),
+                           feet[1].x(), feet[1].y(), fz, static_cast<double>(touching)});
+}
+
+COUNTERPOISE_REGISTER_PLANT(HumanoidPlant, "simbody_humanoid",
+                            "humanoid from a URDF on sticking compliant soles, with F/T sensors, IMU "
+                            "and payloads loaded at run time (Simbody)");
+
+}  // namespace
+}  // namespace counterpoise

@@ -1,0 +1,242 @@
+// The Simbody humanoid plant against physics computed independently from the robot description:
+// weights, ZMP, wrist wrenches, the paper's Fig. 4 shift, stiction, tipping.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/model_description.h"
+#include "core/runner.h"
+#include "test_util.h"
+
+namespace counterpoise {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kJvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
+
+#define SKIP_WITHOUT_JVRC1()                                                                   \
+  if (!std::filesystem::exists(kJvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << kJvrc1
+
+std::string HumanoidYaml(const std::string& model, double duration, const std::string& plant_keys = "",
+                         const std::string& controller = "type: hold_posture") {
+  return "seed: 3\nduration: " + std::to_string(duration) +
+         "\ncontrol_rate: 1000\n"
+         "plant:\n  type: simbody_humanoid\n  simbody_humanoid:\n    model: " + model + "\n" + plant_keys +
+         "controller: {" + controller + "}\nlog: {every: 10}\n";
+}
+
+struct RunResult {
+  RunSummary summary;
+  testing::CsvTable trace;
+  nlohmann::json metrics;
+};
+
+RunResult RunYaml(const std::string& text) {
+  const auto dir = testing::FreshDir("humanoid");
+  testing::WriteText(dir / "exp.yaml", text);
+  const ExperimentConfig config = LoadExperiment((dir / "exp.yaml").string(), {});
+  RunResult run;
+  run.summary = RunExperiment(config, {dir / "out", false, "", false});
+  EXPECT_EQ(run.summary.status, "complete") << run.summary.message;
+  run.trace = testing::ReadCsv(dir / "out/trace.csv");
+  run.metrics = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
+  return run;
+}
+
+double FeetMass(const RobotModel& model) {
+  double m = 0;
+  for (const auto& foot : model.description.feet) m += CalcSubtreeMass(model.robot, model.robot.FindLink(foot.link));
+  return m;
+}
+
+// Standing still holding m: the ankle sensors carry the weight above them, and the measured,
+// foot-compensated ZMP lies under the true CoM.
+void CheckStandingWeightAndZmp(const std::string& model_name, const std::string& model_path) {
+  const RobotModel model = LoadRobotModel(model_path);
+  const double m = 2.0;
+  const RunResult run = RunYaml(HumanoidYaml(
+      model_path, 3.0, "    payloads: [{time: 0.5, name: box, mass: 2.0, action: load, duration: 0.3}]\n"));
+  ASSERT_EQ(run.summary.outcome, Outcome::kCompleted) << model_name << ": " << run.summary.message;
+  const double g = 9.81;
+  const double expected = (model.robot.TotalMass() - FeetMass(model) + m) * g;
+  const double measured = run.trace.Mean("ankle_fz_sum", 2.5, 3.0);
+  EXPECT_NEAR(measured, expected, 0.005 * expected)
+      << model_name << ": ankle sensors sum to " << measured << " N, weight above them " << expected
+      << " N, difference " << measured - expected;
+  for (const char* axis : {"x", "y"}) {
+    const double zmp = run.trace.Mean(std::string("zmp_") + axis, 2.5, 3.0);
+    const double com = run.trace.Mean(std::string("true_com_") + axis, 2.5, 3.0);
+    EXPECT_NEAR(zmp, com, 0.002) << model_name << ": measured ZMP " << axis << " " << zmp
+                                 << " vs true CoM " << com << ", difference " << zmp - com;
+  }
+  EXPECT_NEAR(run.trace.Last("true_payload_mass"), m, 1e-12);
+}
+
+TEST(HumanoidPlant, StandingWeightAndZmpOnMahru) { CheckStandingWeightAndZmp("mahru", "mahru"); }
+
+TEST(HumanoidPlant, StandingWeightAndZmpOnJvrc1) {
+  SKIP_WITHOUT_JVRC1();
+  CheckStandingWeightAndZmp("jvrc1", kJvrc1);
+}
+
+// A static payload's wrist reading is m·g and r × m·g in the sensor frame, plus the known mass
+// beyond the sensor (hand and basket), computed here from the robot description alone.
+TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
+  const RobotModel model = LoadRobotModel("mahru");
+  const auto dir = testing::FreshDir("wrist");
+  testing::WriteText(dir / "exp.yaml",
+                     HumanoidYaml("mahru", 1.0,
+                                  "    payloads: [{time: 0.2, name: box, mass: 1.5, action: load, "
+                                  "duration: 0.5, position: [0.02, -0.01, 0.0]}]\n"));
+  const ExperimentConfig config = LoadExperiment((dir / "exp.yaml").string(), {});
+  Components c = BuildComponents(config);
+  auto sim = c.plant->Start(RandomStreams(1));
+  ASSERT_TRUE(sim->AdvanceTo(3.0).ok());
+  const SensorSnapshot s = sim->Sense();
+  const GroundTruth truth = sim->Truth();
+  ASSERT_EQ(s.wrists.size(), 1u);
+  const WristSample& wrist = s.wrists.front();
+
+  // The tool: every link beyond the wrist sensor, in sensor coordinates, from kinematics.
+  const auto& robot = model.robot;
+  const auto& sensor_desc = *std::find_if(model.description.sensors.begin(), model.description.sensors.end(),
+                                          [&](const auto& d) { return d.name == model.description.payload_hand.sensor; });
+  const int sensor_link = robot.FindLink(sensor_desc.link);
+  const std::vector<Pose> poses = CalcLinkPoses(robot, s.joints.q);
+  const Pose sensor = poses[sensor_link] * Pose::FromXyzRpy(sensor_desc.position, sensor_desc.rpy);
+  double tool_mass = 0;
+  Eigen::Vector3d tool_moment = Eigen::Vector3d::Zero();
+  for (std::size_t l = 0; l < robot.links.size(); ++l) {
+    if (!IsInSubtree(robot, sensor_link, static_cast<int>(l)) || !robot.links[l].inertial) continue;
+    const auto& in = *robot.links[l].inertial;
+    tool_mass += in.mass;
+    tool_moment += in.mass * (sensor.Inverse() * (poses[l] * in.com));
+  }
+  const double m = 1.5;
+  const Eigen::Vector3d g = wrist.gravity;
+  const Eigen::Vector3d f_expected = (tool_mass + m) * g;
+  const Eigen::Vector3d n_expected = (tool_moment + m * truth.payload_com).cross(g);
+  const Eigen::Vector3d f = wrist.wrench.force, n = wrist.wrench.torque;
+  EXPECT_LT((f - f_expected).norm(), 0.005 * f_expected.norm())
+      << "force " << f.transpose() << " expected " << f_expected.transpose();
+  EXPECT_LT((n - n_expected).norm(), 0.005 * n_expected.norm())
+      << "torque " << n.transpose() << " expected " << n_expected.transpose();
+  EXPECT_NEAR(g.norm(), 9.81, 1e-9);
+}
+
+// The paper's Fig. 4 (no control): the CoM and ZMP drift toward the load by the static
+// prediction m·d/(M+m) computed from the model's kinematics; the pelvis stays put.
+TEST(HumanoidPlant, Fig4NoControlMatchesTheStaticPrediction) {
+  const ExperimentConfig config =
+      LoadExperiment(testing::SourcePath("experiments/paper/fig4_no_control.yaml"), {});
+  const auto dir = testing::FreshDir("fig4");
+  const RunSummary summary = RunExperiment(config, {dir / "out", false, "", false});
+  ASSERT_EQ(summary.outcome, Outcome::kCompleted) << summary.message;
+  const auto metrics = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
+
+  // The prediction, from the robot description alone: every object at its place in the basket.
+  const RobotModel model = LoadRobotModel("mahru");
+  const Eigen::VectorXd q = InitialPosture(model);
+  const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
+  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
+  const Pose basket = poses[model.robot.FindLink(model.description.payload_hand.link)];
+  const Eigen::Vector2d u(metrics["load_direction"][0].get<double>(), metrics["load_direction"][1].get<double>());
+  const YAML::Node payloads = config.resolved["plant"]["simbody_humanoid"]["payloads"];
+  double m = 0, moment = 0;
+  for (const auto& e : payloads) {
+    if (e["action"].as<std::string>() != "load") continue;
+    const Eigen::Vector3d offset(e["position"][0].as<double>(), e["position"][1].as<double>(),
+                                 e["position"][2].as<double>());
+    const Eigen::Vector3d p = basket * (model.description.payload_hand.basket + offset);
+    m += e["mass"].as<double>();
+    moment += e["mass"].as<double>() * (p - com).head<2>().dot(u);
+  }
+  const double predicted = moment / (model.robot.TotalMass() + m);
+  ASSERT_NEAR(m, 3.5, 1e-12);
+  for (const char* name : {"com_shift_toward_load_plateau_m", "zmp_shift_toward_load_plateau_m"}) {
+    const double shift = metrics[name].get<double>();
+    EXPECT_GE(shift, 0.010) << name;
+    EXPECT_LE(shift, 0.020) << name;
+    EXPECT_NEAR(shift, predicted, 0.05 * predicted)
+        << name << " " << shift << " vs static prediction " << predicted << ", difference " << shift - predicted;
+  }
+  EXPECT_LT(std::abs(metrics["pelvis_shift_toward_load_plateau_m"].get<double>()), 0.002);
+  EXPECT_LT(metrics["zmp_return_error_m"].get<double>(), 0.001);
+}
+
+// Standing still, the soles settle within 0.5 s and then slide less than 1 mm in 30 s.
+TEST(HumanoidPlant, FeetStickWhileStanding) {
+  const RunResult run = RunYaml(HumanoidYaml("mahru", 30.5));
+  ASSERT_EQ(run.summary.outcome, Outcome::kCompleted) << run.summary.message;
+  std::size_t settled = 0;
+  while (run.trace.At(settled, "t") < 0.5) ++settled;
+  double slide = 0;
+  for (const char* foot : {"left", "right"}) {
+    const std::string x = std::string("true_foot_") + foot + "_x", y = std::string("true_foot_") + foot + "_y";
+    for (std::size_t r = settled; r < run.trace.rows.size(); ++r) {
+      slide = std::max(slide, std::hypot(run.trace.At(r, x) - run.trace.At(settled, x),
+                                         run.trace.At(r, y) - run.trace.At(settled, y)));
+    }
+  }
+  EXPECT_LT(slide, 0.001) << "the feet slid " << slide * 1000 << " mm between 0.5 s and 30.5 s";
+}
+
+TEST(HumanoidPlant, Jvrc1StandsForTenSeconds) {
+  SKIP_WITHOUT_JVRC1();
+  const RobotModel model = LoadRobotModel(kJvrc1);
+  EXPECT_NEAR(model.robot.TotalMass(), 62.4, 0.1);
+  const RunResult run = RunYaml(HumanoidYaml(kJvrc1, 10.0));
+  EXPECT_EQ(run.summary.outcome, Outcome::kCompleted) << run.summary.message;
+  EXPECT_EQ(run.metrics["outcome"], "completed");
+}
+
+// A sustained sideways push on the pelvis: the static tipping force is F* = M·g·e/h (e: the CoM's
+// ground projection to the support edge, h: the CoM height), from the model's kinematics.
+TEST(HumanoidPlant, TipsOverAboveTheStaticTippingForceOnly) {
+  const RobotModel model = LoadRobotModel("mahru");
+  const Eigen::VectorXd q = InitialPosture(model);
+  const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
+  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
+  double edge = -1e9;  // the left-most sole point: the robot is pushed toward +y
+  for (const auto& foot : model.description.feet) {
+    const Pose& pose = poses[model.robot.FindLink(foot.link)];
+    for (const auto& p : foot.sole_points) edge = std::max(edge, (pose * p).y());
+  }
+  const double e = edge - com.y(), h = com.z();
+  const double f_star = model.robot.TotalMass() * 9.81 * e / h;
+  auto push = [&](double factor) {
+    return RunYaml(HumanoidYaml("mahru", 5.0,
+                                "    push: {start: 0.5, duration: 10, ramp: 1.0, force: [0, " +
+                                    std::to_string(factor * f_star) + ", 0]}\n"));
+  };
+  const RunResult weak = push(0.8);
+  EXPECT_EQ(weak.summary.outcome, Outcome::kCompleted) << "0.8·F* = " << 0.8 * f_star << " N: " << weak.summary.message;
+  const RunResult strong = push(1.2);
+  EXPECT_EQ(strong.summary.outcome, Outcome::kFell) << "1.2·F* = " << 1.2 * f_star << " N";
+  EXPECT_EQ(strong.metrics["outcome"], "fell");
+}
+
+TEST(HumanoidPlant, BadPayloadScheduleIsRefusedWithItsLocation) {
+  const auto dir = testing::FreshDir("schedule");
+  testing::WriteText(dir / "exp.yaml",
+                     HumanoidYaml("mahru", 1.0, "    payloads: [{time: 0.5, name: box, action: unload}]\n"));
+  try {
+    LoadExperiment((dir / "exp.yaml").string(), {});
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("plant.simbody_humanoid.payloads: expected an unload of an object that is held"));
+    EXPECT_THAT(e.what(), HasSubstr("exp.yaml:8:15"));
+  }
+}
+
+TEST(HumanoidPlant, MissingModelIsBadInput) {
+  const auto dir = testing::FreshDir("model");
+  testing::WriteText(dir / "exp.yaml", HumanoidYaml("no_such_robot.urdf", 1.0));
+  const ExperimentConfig config = LoadExperiment((dir / "exp.yaml").string(), {});
+  EXPECT_THROW(BuildComponents(config), InputError);
+}
+
+}  // namespace
+}  // namespace counterpoise
