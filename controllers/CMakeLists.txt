@@ -1,3 +1,4 @@
 target_sources(counterpoise PRIVATE
+  com_zmp.cpp
   hold_posture.cpp
 )

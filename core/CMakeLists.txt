@@ -3,8 +3,12 @@ configure_file(build_info.h.in ${CMAKE_BINARY_DIR}/generated/core/build_info.h @
 target_sources(counterpoise PRIVATE
   config.cpp
   experiment.cpp
+  kinematics.cpp
   metrics.cpp
   model_description.cpp
+  payload_math.cpp
+  wrist_kinematics.cpp
+  estimator_log.cpp
   plugin_loader.cpp
   random.cpp
   registry.cpp
@@ -30,8 +34,14 @@ set(COUNTERPOISE_PUBLIC_HEADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/types.h
   PARENT_SCOPE)
 
-add_executable(counterpoise_cli cli/main.cpp)
+add_executable(counterpoise_cli
+  cli/main.cpp
+  cli/experiment_commands.cpp
+  cli/estimator_commands.cpp
+  cli/model_commands.cpp
+  cli/plot_commands.cpp)
 set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(counterpoise_cli PRIVATE ${COUNTERPOISE_WARNINGS})
 target_link_libraries(counterpoise_cli PRIVATE counterpoise CLI11::CLI11 yaml-cpp)
+target_compile_definitions(counterpoise_cli PRIVATE COUNTERPOISE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")

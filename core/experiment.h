@@ -23,12 +23,12 @@ struct ComponentChoice {
 
 struct LogConfig {
   int every = 1;              ///< log every N-th control tick
-  bool wrist_samples = true;  ///< also write wrist_<sensor>.csv in the estimator log format
+  bool wrist_samples = true;  ///< also write <sensor>.csv (wrist_right.csv) in the estimator log format
 
   template <class A>
   void Visit(A& a) {
     a("every", every, Doc("write every N-th control tick to trace.csv").Min(1));
-    a("wrist_samples", wrist_samples, Doc("also write the wrist sensors' samples as wrist_<name>.csv"));
+    a("wrist_samples", wrist_samples, Doc("also write each wrist sensor's samples as <sensor>.csv (the estimator log format)"));
   }
 };
 

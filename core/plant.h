@@ -10,6 +10,8 @@
 
 namespace counterpoise {
 
+struct RobotModel;
+
 /// How a run ended. Numerical outcomes are results, not exceptions.
 enum class Outcome { kCompleted, kFell, kIntegratorFailed, kNumericalFailure };
 
@@ -59,6 +61,10 @@ class Plant {
   virtual ~Plant() = default;
 
   virtual const PlantInfo& info() const = 0;
+
+  /// The robot description the plant was built from, for controllers that build their own
+  /// kinematic model from it (never a second parse of the URDF); null for plants without one.
+  virtual const RobotModel* robot_model() const { return nullptr; }
 
   /// Names of the plant's own trace columns (ground truth is prefixed `true_`).
   virtual std::vector<std::string> TraceColumns() const = 0;

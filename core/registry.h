@@ -36,7 +36,8 @@ inline constexpr int kPluginApiVersion = COUNTERPOISE_PLUGIN_API_VERSION;
 
 /// What a component may look at when it is built (after the plant).
 struct BuildContext {
-  const PlantInfo* plant = nullptr;  ///< null when the plant itself is being built
+  const PlantInfo* plant = nullptr;         ///< null when the plant itself is being built
+  const RobotModel* robot_model = nullptr;  ///< the plant's robot description, if it has one
 };
 
 template <class Interface>

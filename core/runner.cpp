@@ -41,7 +41,7 @@ int RunSummary::exit_code() const {
 Components BuildComponents(const ExperimentConfig& config) {
   Components c;
   c.plant = CreateComponent(*config.plant.entry, config.plant.config, BuildContext{});
-  const BuildContext context{&c.plant->info()};
+  const BuildContext context{&c.plant->info(), c.plant->robot_model()};
   c.estimator = CreateComponent(*config.estimator.entry, config.estimator.config, context);
   c.controller = CreateComponent(*config.controller.entry, config.controller.config, context);
   return c;
@@ -160,7 +160,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     if (config.log.wrist_samples) {
       for (const auto& name : info.wrist_sensors) {
         wrist_csv.push_back(std::make_unique<CsvWriter>(
-            folder.TemporaryPath("wrist_" + name + ".csv"), kWristColumns));
+            folder.TemporaryPath(name + ".csv"), kWristColumns));
       }
     }
 
@@ -233,7 +233,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     folder.Commit("trace.csv");
     for (std::size_t w = 0; w < wrist_csv.size(); ++w) {
       wrist_csv[w]->Close();
-      folder.Commit("wrist_" + info.wrist_sensors[w] + ".csv");
+      folder.Commit(info.wrist_sensors[w] + ".csv");
     }
     const nlohmann::json metrics = ComputeMetrics(trace, status, info, config.duration);
     folder.WriteFile("metrics.json", metrics.dump(2) + "\n");

@@ -123,6 +123,11 @@ struct PlantInfo {
   Eigen::VectorXd initial_q;                      ///< initial posture, order of joint_names
   double gravity = 9.81;                          ///< magnitude [m/s²]
   std::vector<PayloadEventInfo> payload_events;   ///< in time order
+  /// The known part beyond each wrist sensor (hand, basket), from the robot description, indexed
+  /// like wrist_sensors; empty when the plant does not know it. Sensor frame and axes.
+  std::vector<double> wrist_tool_mass;                ///< [kg]
+  std::vector<Eigen::Vector3d> wrist_tool_com;        ///< [m]
+  std::vector<Eigen::Matrix3d> wrist_tool_inertia;    ///< about the tool's CoM [kg·m²]
 };
 
 }  // namespace counterpoise

@@ -29,9 +29,15 @@ add_executable(counterpoise_tests
   unit/cli_test.cpp
   unit/sundials_simbody_test.cpp
   unit/humanoid_plant_test.cpp
+  unit/kinematics_test.cpp
+  unit/balance_controller_test.cpp
   unit/robot_description_test.cpp
   unit/model_description_test.cpp
   unit/stiction_contact_test.cpp
+  unit/estimator_math_test.cpp
+  unit/estimator_log_test.cpp
+  unit/estimator_conformance_test.cpp
+  unit/plot_test.cpp
 )
 target_compile_options(counterpoise_tests PRIVATE ${COUNTERPOISE_WARNINGS})
 target_include_directories(counterpoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -49,3 +55,9 @@ gtest_discover_tests(counterpoise_tests
   PROPERTIES TIMEOUT 600)
 
 add_subdirectory(benchmarks)
+
+# The plugin SDK out of tree: install, build estimators/examples/rls against the install, load it.
+add_test(NAME sdk_out_of_tree
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DWORK_DIR=${CMAKE_BINARY_DIR}/sdk_test -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/sdk_test.cmake)
+set_tests_properties(sdk_out_of_tree PROPERTIES TIMEOUT 900)

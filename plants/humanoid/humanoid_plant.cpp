@@ -12,6 +12,7 @@
 #include "core/model_description.h"
 #include "core/registry.h"
 #include "core/sensor_noise.h"
+#include "core/wrist_kinematics.h"
 #include "core/zmp.h"
 #include "plants/humanoid/stiction_contact.h"
 
@@ -122,6 +123,7 @@ StictionContactConfig HardFloor() {
 struct HumanoidConfig {
   std::string model = "mahru";
   std::string integrator = "cpodes";
+  std::string command_interpolation = "first_order_hold";
   double accuracy = 1e-4;
   double max_step = 0.0;
   double sphere_radius = 0.01;
@@ -137,6 +139,9 @@ struct HumanoidConfig {
     a("model", model, Doc("a built-in model name (mahru, jvrc1) or a .urdf/.yaml path").NameOrPath());
     a("integrator", integrator,
       Doc("time integrator").OneOf({"rk_merson", "rk3", "semi_explicit_euler2", "cpodes"}));
+    a("command_interpolation", command_interpolation,
+      Doc("how servo targets follow the commands: ramp over one control period (applied one tick "
+          "late, continuous in time) or step at once").OneOf({"first_order_hold", "zero_order_hold"}));
     a("accuracy", accuracy, Doc("integrator accuracy (relative tolerance)").Greater(0).Max(0.1));
     a("max_step", max_step, Doc("largest integrator step; 0: no limit [s]").Min(0));
     a("sphere_radius", sphere_radius, Doc("radius of the contact spheres at the sole points [m]").Greater(0));
@@ -216,7 +221,20 @@ struct ServoJoint {
 };
 
 // PD position servos on every actuated joint. The command lives in the State (a Measure
-// variable) so the system stays immutable and each run carries its own.
+// variable) so the system stays immutable and each run carries its own. Its layout: targets
+// ramp linearly from (q_from, qd_from) at t_start to (q_to, qd_to) at t_start + ramp, so that a
+// command can be made continuous in time (a first-order hold); ramp 0 is a step.
+struct CommandLayout {
+  int n;
+  int q_from() const { return 0; }
+  int q_to() const { return n; }
+  int qd_from() const { return 2 * n; }
+  int qd_to() const { return 3 * n; }
+  int t_start() const { return 4 * n; }
+  int ramp() const { return 4 * n + 1; }
+  int size() const { return 4 * n + 2; }
+};
+
 class ServoForce : public SimTK::Force::Custom::Implementation {
  public:
   ServoForce(std::vector<ServoJoint> joints, const SimTK::Measure_<SimTK::Vector>::Variable& command)
@@ -226,14 +244,19 @@ class ServoForce : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector& mobility_forces) const override {
     const SimTK::Vector& cmd = command_.getValue(state);
     const int n = static_cast<int>(joints_.size());
+    const CommandLayout at{n};
+    const double ramp = cmd[at.ramp()];
+    const double s = ramp > 0 ? std::clamp((state.getTime() - cmd[at.t_start()]) / ramp, 0.0, 1.0) : 1.0;
     for (int i = 0; i < n; ++i) {
       const ServoJoint& j = joints_[i];
-      const double tau = j.kp * (cmd[i] - j.mobilizer.getOneQ(state, 0)) +
-                         j.kd * (cmd[n + i] - j.mobilizer.getOneU(state, 0));
+      const double q = cmd[at.q_from() + i] + s * (cmd[at.q_to() + i] - cmd[at.q_from() + i]);
+      const double qd = cmd[at.qd_from() + i] + s * (cmd[at.qd_to() + i] - cmd[at.qd_from() + i]);
+      const double tau = j.kp * (q - j.mobilizer.getOneQ(state, 0)) + j.kd * (qd - j.mobilizer.getOneU(state, 0));
       j.mobilizer.applyOneMobilityForce(state, 0, std::clamp(tau, -j.limit, j.limit), mobility_forces);
     }
   }
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  bool dependsOnlyOnPositions() const override { return false; }
 
  private:
   std::vector<ServoJoint> joints_;
@@ -355,8 +378,10 @@ class HumanoidSimulation final : public PlantSimulation {
   double lost_since_ = -1.0;
   double initial_pelvis_z_ = 0.0;
   SimTK::Vector command_;
+  double last_command_time_ = -1.0;
   SimTK::Vector_<SimTK::SpatialVec> reactions_;
   Eigen::Vector3d initial_feet_[2];
+  std::optional<WristKinematics> wrist_kinematics_;  // built at the first Sense()
 };
 
 class HumanoidPlant final : public Plant {
@@ -415,7 +440,8 @@ class HumanoidPlant final : public Plant {
       actuated_mobilizers_.push_back(joint_mobilizer[j]);
     }
     const int n = static_cast<int>(robot.actuated.size());
-    command_ = SimTK::Measure_<SimTK::Vector>::Variable(forces_, SimTK::Stage::Dynamics, SimTK::Vector(2 * n, 0.0));
+    command_ = SimTK::Measure_<SimTK::Vector>::Variable(forces_, SimTK::Stage::Dynamics,
+                                                        SimTK::Vector(CommandLayout{n}.size(), 0.0));
     SimTK::Force::Custom(forces_, new ServoForce(servo_joints, command_));
     pelvis_ = link_body_[robot.FindLink(desc.pelvis_link)];
     imu_link_ = robot.FindLink(desc.imu_link.empty() ? desc.pelvis_link : desc.imu_link);
@@ -480,8 +506,8 @@ class HumanoidPlant final : public Plant {
     link_body_[robot.root_link].setQToFitTransform(state, ToSimTK(CalcStandingRootPose(model_, initial_q_)));
     for (int i = 0; i < n; ++i) actuated_mobilizers_[i].setOneQ(state, 0, initial_q_[i]);
     for (auto& p : payloads_) p.body.setQToFitTransform(state, p.park_pose);
-    SimTK::Vector cmd(2 * n, 0.0);
-    for (int i = 0; i < n; ++i) cmd[i] = initial_q_[i];
+    SimTK::Vector cmd(CommandLayout{n}.size(), 0.0);
+    for (int i = 0; i < n; ++i) cmd[CommandLayout{n}.q_from() + i] = cmd[CommandLayout{n}.q_to() + i] = initial_q_[i];
     system_.realize(state, SimTK::Stage::Model);
     command_.setValue(state, cmd);
     system_.realize(state, SimTK::Stage::Position);
@@ -492,16 +518,24 @@ class HumanoidPlant final : public Plant {
     if (payload_sensor_ >= 0) info_.wrist_sensors.push_back(sensors_[payload_sensor_].name);
     info_.initial_q = initial_q_;
     info_.gravity = kGravity;
+    if (payload_sensor_ >= 0) {
+      const Sensor& sensor = sensors_[payload_sensor_];
+      const RigidBodyInertia tool = CalcDistalInertia(robot, sensor.link, ToPose(sensor.X_BS), initial_q_);
+      info_.wrist_tool_mass.push_back(tool.mass);
+      info_.wrist_tool_com.push_back(tool.com);
+      info_.wrist_tool_inertia.push_back(tool.inertia);
+    }
   }
 
   const PlantInfo& info() const override { return info_; }
+  const RobotModel* robot_model() const override { return &model_; }
 
   std::vector<std::string> TraceColumns() const override {
     return {"true_com_x",          "true_com_y",          "true_com_z",        "true_zmp_x",
             "true_zmp_y",          "true_pelvis_x",       "true_pelvis_y",     "true_pelvis_z",
             "true_payload_mass",   "true_payload_com_x",  "true_payload_com_y", "true_payload_com_z",
             "true_basket_x",       "true_basket_y",       "true_foot_left_x",  "true_foot_left_y",
-            "true_foot_right_x",   "true_foot_right_y",   "ankle_fz_sum",      "true_contact_points"};
+            "true_foot_right_x",   "true_foot_right_y",   "ankle_fz_sum",      "true_contact_points", "integrator_steps"};
   }
 
   std::unique_ptr<PlantSimulation> Start(const RandomStreams& random) const override {
@@ -779,36 +813,57 @@ SensorSnapshot HumanoidSimulation::Sense() {
   // The payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
   // orientation and the measured joint angles (forward kinematics of the robot description).
   if (plant_.payload_sensor() >= 0) {
-    const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
-    const auto& robot = plant_.model().robot;
-    const std::vector<Pose> poses = CalcLinkPoses(robot, s.joints.q);  // root at the origin
-    const Eigen::Matrix3d R_W_root =
-        s.imu.orientation.toRotationMatrix() * poses[plant_.imu_link()].rotation.transpose();
-    const Eigen::Matrix3d R_WS = R_W_root * (poses[sensor.link] * ToPose(sensor.X_BS)).rotation;
-    WristSample wrist;
-    wrist.t = s.t;
-    wrist.wrench = s.force_torque[plant_.payload_sensor()].wrench;
-    wrist.gravity = R_WS.transpose() * Eigen::Vector3d(0, 0, -HumanoidPlant::kGravity);
-    s.wrists.push_back(wrist);
+    // The sensor frame's motion (a, ω, α) comes from the same measurements (core/wrist_kinematics.h).
+    if (!wrist_kinematics_) {
+      const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
+      WristKinematicsModel model;
+      model.robot = &plant_.model().robot;
+      model.sensor_link = sensor.link;
+      model.sensor_in_link = ToPose(sensor.X_BS);
+      model.imu_link = plant_.imu_link();
+      model.gravity = HumanoidPlant::kGravity;
+      wrist_kinematics_.emplace(model);
+    }
+    // Central differences: the sample is the previous tick's (WristKinematics says why).
+    s.wrists.push_back(wrist_kinematics_->Update(s.t, s.force_torque[plant_.payload_sensor()].wrench, s.joints, s.imu));
   }
   return s;
 }
 
 void HumanoidSimulation::Command(const JointCommand& command) {
   const int n = static_cast<int>(plant_.actuated().size());
+  const CommandLayout at{n};
+  const double t = integrator_->getTime();
   bool changed = false;
   for (int i = 0; i < n; ++i) {
-    const double q = command.q[i];
     const double qd = command.qd.size() == n ? command.qd[i] : 0.0;
-    changed |= command_[i] != q || command_[n + i] != qd;
-    command_[i] = q;
-    command_[n + i] = qd;
+    changed |= command_[at.q_to() + i] != command.q[i] || command_[at.qd_to() + i] != qd;
   }
   if (!changed) return;
+  const bool hold = plant_.config().command_interpolation == "first_order_hold" && last_command_time_ >= 0;
+  // A first-order hold ramps from where the targets are now to the new command over one control
+  // period: the targets stay continuous in time (no restart of the integrator), and the command
+  // is fully applied one tick late, like a real robot's computation delay.
+  const double ramp = hold ? t - last_command_time_ : 0.0;
+  const double s = command_[at.ramp()] > 0
+                       ? std::clamp((t - command_[at.t_start()]) / command_[at.ramp()], 0.0, 1.0)
+                       : 1.0;
+  for (int i = 0; i < n; ++i) {
+    const double q_now = command_[at.q_from() + i] + s * (command_[at.q_to() + i] - command_[at.q_from() + i]);
+    const double qd_now = command_[at.qd_from() + i] + s * (command_[at.qd_to() + i] - command_[at.qd_from() + i]);
+    command_[at.q_from() + i] = hold ? q_now : command.q[i];
+    command_[at.qd_from() + i] = hold ? qd_now : (command.qd.size() == n ? command.qd[i] : 0.0);
+    command_[at.q_to() + i] = command.q[i];
+    command_[at.qd_to() + i] = command.qd.size() == n ? command.qd[i] : 0.0;
+  }
+  command_[at.t_start()] = t;
+  command_[at.ramp()] = ramp;
+  last_command_time_ = t;
   SimTK::State& state = integrator_->updAdvancedState();
   plant_.command().setValue(state, command_);
-  // The servo torques jump: the integrator must not reuse derivatives from before the change.
-  integrator_->reinitialize(SimTK::Stage::Dynamics, false);
+  // A step in the servo targets is a discontinuity: the integrator must not reuse derivatives
+  // from before it. A ramp is continuous and needs no restart.
+  if (!hold) integrator_->reinitialize(SimTK::Stage::Dynamics, false);
 }
 
 GroundTruth HumanoidSimulation::Truth() {
@@ -824,12 +879,15 @@ GroundTruth HumanoidSimulation::Truth() {
     mass += m;
     moment += m * body.findMassCenterLocationInGround(state);
   }
+  // A payload counts with the part of its weight the basket carries: while a hand places it
+  // (or lifts it out) the rest is that hand's, as the wrist sensor and the feet see it.
   double payload_mass = 0;
   Vec3 payload_moment(0);
   for (const auto& p : plant_.payloads()) {
     if (p.basket.isDisabled(state)) continue;
-    payload_mass += p.mass;
-    payload_moment += p.mass * p.body.getBodyOriginLocation(state);
+    const double carried = p.mass * (1.0 - p.Support(state.getTime()));
+    payload_mass += carried;
+    payload_moment += carried * p.body.getBodyOriginLocation(state);
   }
   const Vec3 com = (moment + payload_moment) / (mass + payload_mass);
   truth.com = ToEigen(com);
@@ -871,7 +929,8 @@ void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
                            truth.base_position.x(), truth.base_position.y(), truth.base_position.z(),
                            truth.payload_mass, truth.payload_com.x(), truth.payload_com.y(),
                            truth.payload_com.z(), basket[0], basket[1], feet[0].x(), feet[0].y(),
-                           feet[1].x(), feet[1].y(), fz, static_cast<double>(touching)});
+                           feet[1].x(), feet[1].y(), fz, static_cast<double>(touching),
+                           static_cast<double>(integrator_->getNumStepsTaken())});
 }
 
 COUNTERPOISE_REGISTER_PLANT(HumanoidPlant, "simbody_humanoid",

@@ -9,3 +9,15 @@ function(counterpoise_benchmark name)
 endfunction()
 
 counterpoise_benchmark(control_tick_benchmark yaml-cpp)
+counterpoise_benchmark(humanoid_benchmark yaml-cpp)
+counterpoise_benchmark(estimator_benchmark yaml-cpp)
+
+# Side by side with MuJoCo 2.2 (Debian's libmujoco-dev), the reference for CoM Jacobian speed.
+# Debian's mujocoConfig.cmake names an include folder (libqhull_r) that no package installs, so the
+# library is found directly.
+find_path(COUNTERPOISE_MUJOCO_INCLUDE mujoco/mujoco.h)
+find_library(COUNTERPOISE_MUJOCO_LIBRARY mujoco)
+if(COUNTERPOISE_MUJOCO_INCLUDE AND COUNTERPOISE_MUJOCO_LIBRARY)
+  counterpoise_benchmark(com_jacobian_benchmark ${COUNTERPOISE_MUJOCO_LIBRARY})
+  target_include_directories(com_jacobian_benchmark SYSTEM PRIVATE ${COUNTERPOISE_MUJOCO_INCLUDE})
+endif()

@@ -1,0 +1,419 @@
+// `com_zmp`: the paper's balance controller. A CoM–ZMP law (eq. 5) gives the CoM velocity; a
+// resolver turns it into joint velocities of the whole body — the MECoM resolution (eq. 3–4,
+// Choi, Kim, Oh, You, IEEE T-RO 23(6), 2007) or, for ablation, a plain whole-body damped
+// pseudo-inverse. With augmentation (eq. 8–9) the estimated object joins the hand as a point
+// mass, so the model CoM is the CoM of robot and object, and the references never change.
+// Derivation in the code's notation: docs/mecom.md.
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "core/kinematics.h"
+#include "core/model_description.h"
+#include "core/registry.h"
+
+namespace counterpoise {
+namespace {
+
+using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+struct ComZmpConfig {
+  double k_com = 2.0;
+  double k_zmp = 1.0;
+  double k_height = 2.0;
+  double k_orientation = 5.0;
+  double k_posture = 1.0;
+  bool augmentation = true;
+  std::string resolver = "mecom";
+  std::string support_leg = "right_leg";
+  std::vector<std::string> cartesian_arms;
+  double start_time = 1.0;
+  double reference_window = 0.5;
+  double damping = 1e-3;
+  double max_joint_speed = 3.0;
+  std::string reference = "fixed";
+  double k_shift = 0.5;
+
+  template <class A>
+  void Visit(A& a) {
+    a("k_com", k_com, Doc("K_G of eq. 5: CoM error gain [1/s]").Greater(0));
+    a("k_zmp", k_zmp, Doc("K_z of eq. 5: ZMP error gain [1/s]").Greater(0));
+    a.Check(k_com > k_zmp, "k_zmp",
+            "a value below k_com (eq. 5 is stable only for K_G > K_z > 0: docs/mecom.md)");
+    a("k_height", k_height, Doc("gain holding the CoM height [1/s]").Min(0));
+    a("k_orientation", k_orientation, Doc("gain holding the pelvis orientation [1/s]").Min(0));
+    a("k_posture", k_posture, Doc("gain of the posture task in null spaces [1/s]").Min(0));
+    a("augmentation", augmentation, Doc("add the estimated object to the model CoM (eq. 8–9)"));
+    a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
+    a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
+    a("cartesian_arms", cartesian_arms,
+      Doc("arm sections that hold their hand still in the world (embedded Cartesian motion); the "
+          "others hold their joints"));
+    a("start_time", start_time, Doc("the controller holds the posture until then [s]").Min(0));
+    a("reference_window", reference_window,
+      Doc("the CoM and ZMP references are the means over the last this long before start_time [s]").Greater(0));
+    a.Check(reference_window <= start_time || start_time == 0, "reference_window", "at most start_time");
+    a("damping", damping, Doc("damping λ of the damped least-squares solves").Greater(0));
+    a("max_joint_speed", max_joint_speed, Doc("joint speed limit; faster commands are scaled down [rad/s]").Greater(0));
+    a("reference", reference,
+      Doc("fixed: the references never change (the paper); shift: the previous approach, the "
+          "measured ZMP deviation slowly shifts the CoM reference").OneOf({"fixed", "shift"}));
+    a("k_shift", k_shift, Doc("rate of the reference shift [1/s]").Min(0));
+  }
+};
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Twist transform from the pelvis to a point r away: [v; ω] at the point = X·[v_o; ω_o].
+Matrix6d TwistTransform(const Eigen::Vector3d& r) {
+  Matrix6d X = Matrix6d::Identity();
+  X.topRightCorner<3, 3>() = -Skew(r);
+  return X;
+}
+
+// x = (AᵀA + λ²I)⁻¹ Aᵀ b for a small square or tall A.
+template <class MatA, class VecB>
+Eigen::VectorXd DampedSolve(const MatA& A, const VecB& b, double lambda) {
+  Eigen::MatrixXd normal = A.transpose() * A;
+  normal.diagonal().array() += lambda * lambda;
+  return normal.llt().solve(A.transpose() * b);
+}
+
+// A⁺ = Aᵀ(AAᵀ + λ²I)⁻¹ for a wide A.
+Eigen::MatrixXd DampedPseudoInverse(const Eigen::MatrixXd& A, double lambda) {
+  Eigen::MatrixXd normal = A * A.transpose();
+  normal.diagonal().array() += lambda * lambda;
+  return A.transpose() * normal.llt().solve(Eigen::MatrixXd::Identity(A.rows(), A.rows()));
+}
+
+struct Section {
+  std::string name, kind;
+  std::vector<int> joints;  // actuated indices
+  int end_link = -1;
+  bool cartesian = false;
+};
+
+class ComZmpController final : public BalanceController {
+ public:
+  using Config = ComZmpConfig;
+
+  ComZmpController(const Config& config, const BuildContext& context)
+      : config_(config), info_(*context.plant) {
+    if (context.robot_model == nullptr) {
+      throw InputError("controller com_zmp needs a plant with a robot model (e.g. simbody_humanoid)");
+    }
+    robot_ = context.robot_model;
+    model_ = std::make_unique<KinematicModel>(robot_->robot);
+    const RobotDescription& robot = robot_->robot;
+    const ModelDescription& desc = robot_->description;
+    for (const auto& s : desc.sections) {
+      Section section;
+      section.name = s.name;
+      section.kind = s.kind;
+      section.end_link = s.end_link.empty() ? -1 : robot.FindLink(s.end_link);
+      for (const auto& j : s.joints) section.joints.push_back(robot.FindActuated(j));
+      section.cartesian = std::find(config.cartesian_arms.begin(), config.cartesian_arms.end(), s.name) !=
+                          config.cartesian_arms.end();
+      if (section.cartesian && s.kind != "arm") {
+        throw InputError("controller.com_zmp.cartesian_arms: '" + s.name + "' is a " + s.kind + " section, not an arm");
+      }
+      sections_.push_back(section);
+    }
+    for (const auto& name : config.cartesian_arms) {
+      if (FindSection(name) < 0) throw InputError("controller.com_zmp.cartesian_arms: no section named '" + name + "'");
+    }
+    base_ = FindSection(config.support_leg);
+    if (base_ < 0 || sections_[base_].kind != "leg") {
+      throw InputError("controller.com_zmp.support_leg: expected a leg section of the model, found '" +
+                       config.support_leg + "'");
+    }
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      if (sections_[i].kind == "leg" && static_cast<int>(i) != base_) other_leg_ = static_cast<int>(i);
+    }
+    if (other_leg_ < 0) throw InputError("controller com_zmp: the model has no second leg section");
+    for (const Section* leg : {&sections_[base_], &sections_[other_leg_]}) {
+      if (leg->joints.size() != 6 || leg->end_link < 0) {
+        throw InputError("controller com_zmp: leg section '" + leg->name + "' needs 6 joints and an end link");
+      }
+    }
+    root_ = robot.root_link;
+    imu_link_ = robot.FindLink(desc.imu_link.empty() ? desc.pelvis_link : desc.imu_link);
+    // The held object rides on the payload hand's sensor link.
+    for (const auto& s : desc.sensors) {
+      if (s.name == desc.payload_hand.sensor) {
+        payload_link_ = robot.FindLink(s.link);
+        sensor_in_link_ = Pose::FromXyzRpy(s.position, s.rpy);
+      }
+    }
+    lower_.resize(model_->num_joints());
+    upper_.resize(model_->num_joints());
+    for (int j = 0; j < model_->num_joints(); ++j) {
+      lower_[j] = robot.joints[robot.actuated[j]].lower;
+      upper_[j] = robot.joints[robot.actuated[j]].upper;
+    }
+  }
+
+  struct State : ComponentState {
+    explicit State(const KinematicModel& model) : data(model), data0(model) {}
+    KinematicData data, data0;  // world kinematics; kinematics with the root at the origin
+    Eigen::VectorXd q0, q_cmd, qd;
+    Eigen::Vector3d foot_anchor = Eigen::Vector3d::Zero();  // support foot in the world
+    bool anchored = false;
+    Eigen::Matrix3d base_rotation0 = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d com_ref = Eigen::Vector3d::Zero();
+    Eigen::Vector2d zmp_ref = Eigen::Vector2d::Zero();
+    Eigen::Vector3d com_sum = Eigen::Vector3d::Zero();
+    Eigen::Vector2d zmp_sum = Eigen::Vector2d::Zero();
+    int samples = 0;
+    bool started = false;
+    PayloadEstimate held;  // last valid estimate
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+    Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+    int saturated = 0;
+    double last_time = 0.0;
+    std::vector<PointMass> extra;
+  };
+
+  std::unique_ptr<ComponentState> AllocateState(const SensorSnapshot& first) const override {
+    auto state = std::make_unique<State>(*model_);
+    state->q0 = info_.initial_q;
+    state->q_cmd = info_.initial_q;
+    state->qd = Eigen::VectorXd::Zero(info_.initial_q.size());
+    (void)first;
+    return state;
+  }
+
+  JointCommand Update(const ControllerInput& input, ComponentState& base_state) const override {
+    State& st = base_state.As<State>();
+    const SensorSnapshot& s = input.sensors;
+    const double dt = st.anchored ? s.t - last_t(st) : 0.0;
+    UpdateModel(s, input.payload, &st);
+    st.last_time = s.t;
+
+    if (s.t < config_.start_time) {
+      // Hold the posture and average the references.
+      if (s.t >= config_.start_time - config_.reference_window) {
+        st.com_sum += st.com;
+        if (s.zmp.valid) st.zmp_sum += s.zmp.position;
+        ++st.samples;
+      }
+      return {st.q_cmd, Eigen::VectorXd::Zero(st.q_cmd.size())};
+    }
+    if (!st.started) {
+      st.started = true;
+      if (st.samples > 0) {
+        st.com_ref = st.com_sum / st.samples;
+        st.zmp_ref = st.zmp_sum / st.samples;
+      } else {
+        st.com_ref = st.com;
+        st.zmp_ref = s.zmp.position;
+      }
+    }
+
+    // Eq. 5, horizontally, errors desired − actual; the CoM height is held.
+    Eigen::Vector2d com_ref = st.com_ref.head<2>();
+    if (config_.reference == "shift") {
+      // The previous approach: the measured ZMP deviation moves the CoM reference toward it.
+      st.shift += dt * config_.k_shift * ((s.zmp.valid ? s.zmp.position : st.zmp_ref) - st.zmp_ref - st.shift);
+      com_ref += st.shift;
+    }
+    const Eigen::Vector2d zmp = s.zmp.valid ? s.zmp.position : st.zmp_ref;
+    Eigen::Vector3d com_velocity;
+    com_velocity.head<2>() = config_.k_com * (com_ref - st.com.head<2>()) - config_.k_zmp * (st.zmp_ref - zmp);
+    com_velocity.z() = config_.k_height * (st.com_ref.z() - st.com.z());
+    // Hold the pelvis orientation it had at the start.
+    const Eigen::Matrix3d R = st.data.pose[root_].rotation;
+    const Eigen::AngleAxisd error(st.base_rotation0 * R.transpose());
+    const Eigen::Vector3d omega = config_.k_orientation * error.angle() * error.axis();
+
+    const Eigen::VectorXd qd = config_.resolver == "mecom" ? ResolveMecom(st, com_velocity, omega)
+                                                           : ResolveWholeBody(st, com_velocity, omega);
+    // Speed limit (scaled as a whole, so the motion keeps its direction), then joint limits.
+    const double fastest = qd.cwiseAbs().maxCoeff();
+    const double scale = fastest > config_.max_joint_speed ? config_.max_joint_speed / fastest : 1.0;
+    st.qd = scale * qd;
+    st.saturated = scale < 1.0 ? 1 : 0;
+    for (int j = 0; j < st.q_cmd.size(); ++j) {
+      const double next = st.q_cmd[j] + dt * st.qd[j];
+      const double clamped = std::clamp(next, lower_[j], upper_[j]);
+      if (clamped != next) {
+        ++st.saturated;
+        st.qd[j] = 0.0;
+      }
+      st.q_cmd[j] = clamped;
+    }
+    return {st.q_cmd, st.qd};
+  }
+
+  std::vector<std::string> TraceColumns() const override {
+    return {"com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "zmp_ref_x", "zmp_ref_y", "augment_mass", "saturated"};
+  }
+  void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
+    const State& st = base_state.As<State>();
+    const Eigen::Vector2d shift = config_.reference == "shift" ? st.shift : Eigen::Vector2d::Zero();
+    row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() + shift.x(),
+                             st.com_ref.y() + shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
+                             st.extra.empty() ? 0.0 : st.extra.front().mass, static_cast<double>(st.saturated)});
+  }
+
+ private:
+  static double last_t(const State& st) { return st.last_time; }
+
+  int FindSection(const std::string& name) const {
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      if (sections_[i].name == name) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  // The robot as the controller sees it: encoders, the IMU's orientation, and the support foot
+  // taken as fixed where it stood at the first tick.
+  void UpdateModel(const SensorSnapshot& s, const PayloadEstimate& estimate, State* st) const {
+    UpdateKinematics(*model_, s.joints.q, Pose(), &st->data0);
+    Pose base;
+    base.rotation = s.imu.orientation.toRotationMatrix() * st->data0.pose[imu_link_].rotation.transpose();
+    const int foot = sections_[base_].end_link;
+    const Eigen::Vector3d foot_from_root = base.rotation * st->data0.pose[foot].translation;
+    if (!st->anchored) {
+      st->anchored = true;
+      st->foot_anchor = foot_from_root;  // the world's origin is the root's first position
+      st->base_rotation0 = base.rotation;
+    }
+    base.translation = st->foot_anchor - foot_from_root;
+    UpdateKinematics(*model_, s.joints.q, base, &st->data);
+
+    if (estimate.valid) st->held = estimate;
+    st->extra.clear();
+    if (config_.augmentation && payload_link_ >= 0 && st->held.valid && st->held.mass > 0) {
+      st->extra.push_back({payload_link_, st->held.mass, sensor_in_link_ * st->held.com});
+    }
+    UpdateCenterOfMass(*model_, st->extra, &st->data);
+    st->com = st->data.com;
+  }
+
+  // MECoM (eq. 3–4): the support leg fixes the pelvis motion, the other foot and any Cartesian arm
+  // embed their motions, joint sections hold; solve for the support leg, then the rest.
+  Eigen::VectorXd ResolveMecom(State& st, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega) const {
+    const KinematicData& d = st.data;
+    const int n = model_->num_joints();
+    const Eigen::Vector3d p_o = d.pose[root_].translation;
+    Matrix6Xd J(6, n);
+    auto section_jacobian = [&](const Section& sec, Matrix6Xd* full) {
+      CalcPointJacobian(*model_, d, sec.end_link, Eigen::Vector3d::Zero(), full);
+      Eigen::MatrixXd Ji(6, sec.joints.size());
+      for (std::size_t k = 0; k < sec.joints.size(); ++k) Ji.col(k) = full->col(sec.joints[k]);
+      return Ji;
+    };
+    auto com_columns = [&](const Section& sec) {
+      Eigen::MatrixXd JG(3, sec.joints.size());
+      for (std::size_t k = 0; k < sec.joints.size(); ++k) JG.col(k) = d.com_jacobian.col(sec.joints[k]);
+      return JG;
+    };
+
+    const Section& leg1 = sections_[base_];
+    const Matrix6d J1 = section_jacobian(leg1, &J);
+    const Matrix6d X1 = TwistTransform(d.pose[leg1.end_link].translation - p_o);
+    // Support foot still: X1·ẋ_o + J1·q̇1 = 0  →  ẋ_o = B·q̇1.
+    const Matrix6d B = -X1.inverse() * J1;
+
+    Eigen::MatrixXd JGM(3, 6);
+    JGM = (Eigen::Matrix<double, 3, 6>() << Eigen::Matrix3d::Identity(), -Skew(d.com - p_o)).finished() * B +
+          com_columns(leg1);
+    Eigen::Vector3d known = Eigen::Vector3d::Zero();
+    // Embedded Cartesian motions: q̇_i = J_i⁺(ẋ_di − X_i·B·q̇1) (+ a posture task in J_i's null space).
+    std::vector<std::pair<int, Eigen::MatrixXd>> coupled;  // section → D_i (q̇_i = D_i·q̇1 + k_i)
+    std::vector<std::pair<int, Eigen::VectorXd>> offsets;
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      const Section& sec = sections_[i];
+      if (static_cast<int>(i) == base_) continue;
+      const bool cartesian = static_cast<int>(i) == other_leg_ || sec.cartesian;
+      if (!cartesian) continue;  // a held joint section adds nothing: q̇_di = 0
+      const Eigen::MatrixXd Ji = section_jacobian(sec, &J);
+      const Matrix6d Xi = TwistTransform(d.pose[sec.end_link].translation - p_o);
+      const Eigen::MatrixXd Ji_pinv = DampedPseudoInverse(Ji, config_.damping);
+      const Eigen::MatrixXd D = -Ji_pinv * Xi * B;
+      Eigen::VectorXd k = Eigen::VectorXd::Zero(sec.joints.size());
+      if (sec.joints.size() > 6) {
+        Eigen::VectorXd posture(sec.joints.size());
+        for (std::size_t m = 0; m < sec.joints.size(); ++m) {
+          posture[m] = config_.k_posture * (st.q0[sec.joints[m]] - st.q_cmd[sec.joints[m]]);
+        }
+        k = (Eigen::MatrixXd::Identity(sec.joints.size(), sec.joints.size()) - Ji_pinv * Ji) * posture;
+      }
+      const Eigen::MatrixXd JGi = com_columns(sec);
+      JGM += JGi * D;
+      known += JGi * k;
+      coupled.emplace_back(static_cast<int>(i), D);
+      offsets.emplace_back(static_cast<int>(i), k);
+    }
+    Matrix6d A;
+    A.topRows<3>() = JGM;
+    A.bottomRows<3>() = B.bottomRows<3>();  // ω_o = [0 I]·B·q̇1
+    Vector6d b;
+    b.head<3>() = com_velocity - known;
+    b.tail<3>() = omega;
+    const Eigen::VectorXd qd1 = DampedSolve(A, b, config_.damping);
+
+    Eigen::VectorXd qd = Eigen::VectorXd::Zero(n);
+    for (std::size_t k = 0; k < leg1.joints.size(); ++k) qd[leg1.joints[k]] = qd1[k];
+    for (std::size_t c = 0; c < coupled.size(); ++c) {
+      const Section& sec = sections_[coupled[c].first];
+      const Eigen::VectorXd qi = coupled[c].second * qd1 + offsets[c].second;
+      for (std::size_t k = 0; k < sec.joints.size(); ++k) qd[sec.joints[k]] = qi[k];
+    }
+    return qd;
+  }
+
+  // The baseline: one damped pseudo-inverse over the pelvis twist and every joint, the feet held
+  // still, the CoM velocity and the pelvis orientation as the task, the posture in its null space.
+  Eigen::VectorXd ResolveWholeBody(State& st, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega) const {
+    const KinematicData& d = st.data;
+    const int n = model_->num_joints();
+    const Eigen::Vector3d p_o = d.pose[root_].translation;
+    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(18, 6 + n);
+    Eigen::VectorXd b = Eigen::VectorXd::Zero(18);
+    Matrix6Xd J(6, n);
+    int row = 0;
+    for (int leg : {base_, other_leg_}) {
+      const int foot = sections_[leg].end_link;
+      CalcPointJacobian(*model_, d, foot, Eigen::Vector3d::Zero(), &J);
+      A.block<6, 6>(row, 0) = TwistTransform(d.pose[foot].translation - p_o);
+      A.block(row, 6, 6, n) = J;
+      row += 6;
+    }
+    A.block<3, 3>(row, 0) = Eigen::Matrix3d::Identity();
+    A.block<3, 3>(row, 3) = -Skew(d.com - p_o);
+    A.block(row, 6, 3, n) = d.com_jacobian;
+    b.segment<3>(row) = com_velocity;
+    row += 3;
+    A.block<3, 3>(row, 3) = Eigen::Matrix3d::Identity();
+    b.segment<3>(row) = omega;
+    const Eigen::MatrixXd A_pinv = DampedPseudoInverse(A, config_.damping);
+    Eigen::VectorXd posture = Eigen::VectorXd::Zero(6 + n);
+    posture.tail(n) = config_.k_posture * (st.q0 - st.q_cmd);
+    const Eigen::VectorXd x = A_pinv * b + posture - A_pinv * (A * posture);
+    return x.tail(n);
+  }
+
+  Config config_;
+  PlantInfo info_;
+  const RobotModel* robot_ = nullptr;
+  std::unique_ptr<KinematicModel> model_;
+  std::vector<Section> sections_;
+  int base_ = -1, other_leg_ = -1, root_ = -1, imu_link_ = -1, payload_link_ = -1;
+  Pose sensor_in_link_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+COUNTERPOISE_REGISTER_CONTROLLER(ComZmpController, "com_zmp",
+                                 "CoM-ZMP control (eq. 5) resolved by MECoM (eq. 3-4) or a whole-body "
+                                 "pseudo-inverse, with optional mass augmentation (eq. 8-9)");
+
+}  // namespace
+}  // namespace counterpoise

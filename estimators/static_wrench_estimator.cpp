@@ -1,0 +1,140 @@
+// `static_wrench`: the paper's eq. 6 and 7 on the wrist wrench, the known tool taken out first.
+//
+// From one static pose only the CoM component perpendicular to gravity is observable (eq. 7 gives
+// exactly that part); the component along gravity comes from a configured prior. A moving average
+// filters the wrench, and a motion detector lowers the confidence of estimates taken while the
+// wrist accelerates or turns (eq. 6 then uses g − a, but ignores the rotational terms).
+#include <cmath>
+#include <vector>
+
+#include "core/payload_math.h"
+#include "core/registry.h"
+
+namespace counterpoise {
+namespace {
+
+struct MotionDetectorConfig {
+  double accel = 0.3;
+  double omega = 0.2;
+  double alpha = 2.0;
+  double confidence = 0.2;
+
+  template <class A>
+  void Visit(A& a) {
+    a("accel", accel, Doc("|a| above this counts as moving [m/s²]").Greater(0));
+    a("omega", omega, Doc("|ω| above this counts as moving [rad/s]").Greater(0));
+    a("alpha", alpha, Doc("|α| above this counts as moving [rad/s²]").Greater(0));
+    a("confidence", confidence, Doc("confidence of an estimate taken while moving").Min(0).Max(1));
+  }
+};
+
+struct StaticWrenchConfig {
+  int filter_window = 50;
+  bool use_acceleration = true;
+  Eigen::Vector3d com_prior = Eigen::Vector3d::Zero();
+  double min_mass = 0.05;
+  ToolConfig tool;
+  MotionDetectorConfig motion;
+
+  template <class A>
+  void Visit(A& a) {
+    a("filter_window", filter_window,
+      Doc("moving average over this many samples of the compensated wrench; 1: no filter").Min(1));
+    a("use_acceleration", use_acceleration,
+      Doc("eq. 6 with the total acceleration g − a when the sample has motion (else g alone)"));
+    a("com_prior", com_prior,
+      Doc("CoM assumed where a static pose cannot see it: its component along gravity is taken "
+          "from here [m, sensor frame]"));
+    a("min_mass", min_mass, Doc("below this mass the CoM is not computed (reported as the prior) [kg]").Min(0));
+    a("tool", tool, Doc("the known hand and basket beyond the sensor"));
+    a("motion", motion, Doc("motion detector"));
+  }
+};
+
+class StaticWrenchEstimator final : public PayloadEstimator {
+ public:
+  using Config = StaticWrenchConfig;
+
+  StaticWrenchEstimator(const Config& config, const BuildContext& context)
+      : config_(config), tool_(ResolveTool(config.tool, context.plant)) {}
+
+  struct State : ComponentState {
+    std::vector<Eigen::Matrix<double, 9, 1>> ring;  // wrench (6) and total acceleration (3)
+    Eigen::Matrix<double, 9, 1> sum = Eigen::Matrix<double, 9, 1>::Zero();
+    std::size_t next = 0, count = 0;
+    long updates = 0;
+    TareState tare;
+    bool moving = false;
+    PayloadEstimate last;
+  };
+
+  std::unique_ptr<ComponentState> AllocateState() const override {
+    auto state = std::make_unique<State>();
+    state->ring.assign(static_cast<std::size_t>(config_.filter_window), Eigen::Matrix<double, 9, 1>::Zero());
+    return state;
+  }
+
+  PayloadEstimate Update(const EstimatorInput& input, ComponentState& base) const override {
+    State& st = base.As<State>();
+    const WristSample& s = input.sample;
+    if (st.tare.Feed(s.t, CompensateTool(s, tool_, Wrench{}), config_.tool.tare_duration)) return st.last;
+    const Wrench w = CompensateTool(s, tool_, st.tare.bias);
+    const bool motion = s.has_motion && config_.use_acceleration;
+    Eigen::Matrix<double, 9, 1> x;
+    x << w.force, w.torque, motion ? Eigen::Vector3d(s.gravity - s.accel) : s.gravity;
+
+    // Running sum over the ring; recomputed now and then so rounding cannot accumulate.
+    std::vector<Eigen::Matrix<double, 9, 1>>& ring = st.ring;
+    if (st.count == ring.size()) st.sum -= ring[st.next];
+    ring[st.next] = x;
+    st.sum += x;
+    st.next = (st.next + 1) % ring.size();
+    st.count = std::min(st.count + 1, ring.size());
+    if (++st.updates % 100000 == 0) {
+      st.sum.setZero();
+      for (std::size_t i = 0; i < st.count; ++i) st.sum += ring[i];
+    }
+    const Eigen::Matrix<double, 9, 1> mean = st.sum / static_cast<double>(st.count);
+
+    PayloadEstimate e;
+    Wrench mean_wrench;
+    mean_wrench.force = mean.head<3>();
+    mean_wrench.torque = mean.segment<3>(3);
+    const Eigen::Vector3d total = mean.tail<3>();
+    e.mass = CalcStaticMass(mean_wrench.force, total);
+    const Eigen::Vector3d down = total.normalized();
+    if (e.mass >= config_.min_mass) {
+      // Eq. 7 gives the part perpendicular to the force; the part along it comes from the prior.
+      const Eigen::Vector3d axis = mean_wrench.force.normalized();
+      e.com = CalcStaticCom(mean_wrench) + axis * axis.dot(config_.com_prior);
+      for (int i = 0; i < 3; ++i) e.com_observed[i] = std::abs(down[i]) < 0.1 ? 1 : 0;
+    } else {
+      e.com = config_.com_prior;
+    }
+    e.valid = st.count == ring.size();
+    st.moving = s.has_motion && (s.accel.norm() > config_.motion.accel || s.omega.norm() > config_.motion.omega ||
+                                 s.alpha.norm() > config_.motion.alpha);
+    e.confidence = e.valid ? (st.moving ? config_.motion.confidence : 1.0) : 0.0;
+    // Covariance from the spread the filter averages over is not tracked: zero (none given).
+    st.last = e;
+    return e;
+  }
+
+  std::vector<std::string> TraceColumns() const override { return {"moving", "confidence"}; }
+  void AppendTrace(const ComponentState& base, std::vector<double>* row) const override {
+    const State& st = base.As<State>();
+    row->push_back(st.moving ? 1.0 : 0.0);
+    row->push_back(st.last.confidence);
+  }
+
+ private:
+  Config config_;
+  RigidBodyInertia tool_;
+};
+
+COUNTERPOISE_REGISTER_ESTIMATOR(StaticWrenchEstimator, "static_wrench",
+                                "eq. 6-7 of the paper on the filtered wrist wrench, tool compensated, "
+                                "with a motion detector");
+
+}  // namespace
+}  // namespace counterpoise

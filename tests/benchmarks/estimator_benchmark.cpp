@@ -1,0 +1,76 @@
+// Estimator speed: a static_wrench update, and a ceres_inertial solve over a 200-sample window
+// (every Update with solve_rate 0 is one solve once the window is full). Targets: ≤ 1 µs and
+// ≤ 0.5 ms (medians; run with --benchmark_repetitions=5).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "core/payload_math.h"
+#include "core/registry.h"
+
+namespace counterpoise {
+namespace {
+
+// A shaking wrist holding 2 kg, with F/T noise σ_f = 0.1 N, σ_n = 0.005 N·m.
+std::vector<WristSample> ShakingSamples(int n) {
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  RigidBodyInertia body;
+  body.mass = 2.0;
+  body.com = Eigen::Vector3d(0.02, -0.02, -0.2);
+  std::vector<WristSample> samples;
+  for (int k = 0; k < n; ++k) {
+    const double t = 0.001 * k;
+    WristSample s;
+    s.t = t;
+    s.gravity = Eigen::AngleAxisd(0.2 * std::sin(2 * M_PI * 1.5 * t), Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, 0, -9.81);
+    s.accel = Eigen::Vector3d(3 * std::sin(2 * M_PI * 2 * t), 2 * std::cos(2 * M_PI * 1.5 * t), 1 * std::sin(2 * M_PI * t));
+    s.omega = Eigen::Vector3d(1.5 * std::cos(2 * M_PI * 1.5 * t), 0.5 * std::sin(2 * M_PI * 2 * t), 0.3);
+    s.alpha = Eigen::Vector3d(-14 * std::sin(2 * M_PI * 1.5 * t), 6 * std::cos(2 * M_PI * 2 * t), 0);
+    s.has_motion = true;
+    s.wrench = CalcBodyWrench(body, s);
+    for (int i = 0; i < 3; ++i) {
+      s.wrench.force[i] += 0.1 * noise(rng);
+      s.wrench.torque[i] += 0.005 * noise(rng);
+    }
+    samples.push_back(s);
+  }
+  return samples;
+}
+
+std::unique_ptr<PayloadEstimator> Build(const std::string& type, const std::string& yaml) {
+  const auto& entry = GetRegistry<PayloadEstimator>().Get(type);
+  const std::any config = entry.read_config(ConfigSource("<benchmark>"), YAML::Load(yaml), "estimator." + type);
+  return CreateComponent(entry, config, BuildContext{});
+}
+
+void BM_StaticWrenchUpdate(benchmark::State& state) {
+  const auto estimator = Build("static_wrench", "{tool: {source: none}}");
+  const auto samples = ShakingSamples(1000);
+  auto st = estimator->AllocateState();
+  std::size_t k = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimator->Update(EstimatorInput{samples[k], nullptr}, *st));
+    k = (k + 1) % samples.size();
+  }
+}
+BENCHMARK(BM_StaticWrenchUpdate);
+
+void BM_CeresInertialSolve200(benchmark::State& state) {
+  const auto estimator =
+      Build("ceres_inertial", "{window: 200, solve_rate: 0, tool: {source: none}, change: {force_threshold: 100}}");
+  const auto samples = ShakingSamples(3000);
+  auto st = estimator->AllocateState();
+  std::size_t k = 0;
+  for (; k < 200; ++k) estimator->Update(EstimatorInput{samples[k], nullptr}, *st);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimator->Update(EstimatorInput{samples[k], nullptr}, *st));
+    k = k + 1 < samples.size() ? k + 1 : 200;
+  }
+}
+BENCHMARK(BM_CeresInertialSolve200)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace counterpoise
+
+BENCHMARK_MAIN();
