@@ -35,6 +35,7 @@ struct ComZmpConfig {
   double max_joint_speed = 3.0;
   std::string reference = "fixed";
   double k_shift = 0.5;
+  double augmentation_time_constant = 0.0;
 
   template <class A>
   void Visit(A& a) {
@@ -46,6 +47,9 @@ struct ComZmpConfig {
     a("k_orientation", k_orientation, Doc("gain holding the pelvis orientation [1/s]").Min(0));
     a("k_posture", k_posture, Doc("gain of the posture task in null spaces [1/s]").Min(0));
     a("augmentation", augmentation, Doc("add the estimated object to the model CoM (eq. 8–9)"));
+    a("augmentation_time_constant", augmentation_time_constant,
+      Doc("the augmented mass follows the estimate through a first-order lag this long, so a "
+          "jump of the estimate does not jolt the body (0: none) [s]").Min(0));
     a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
     a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
     a("cartesian_arms", cartesian_arms,
@@ -177,6 +181,7 @@ class ComZmpController final : public BalanceController {
     Eigen::Vector2d shift = Eigen::Vector2d::Zero();
     int saturated = 0;
     double last_time = 0.0;
+    double augmented_mass = 0.0;  // the estimate's mass through the first-order lag
     std::vector<PointMass> extra;
   };
 
@@ -289,9 +294,14 @@ class ComZmpController final : public BalanceController {
     UpdateKinematics(*model_, s.joints.q, base, &st->data);
 
     if (estimate.valid) st->held = estimate;
+    const double target = st->held.valid ? st->held.mass : 0.0;
+    const double dt = s.t - st->last_time;
+    const double tau = config_.augmentation_time_constant;
+    st->augmented_mass = tau > 0 && dt > 0 ? st->augmented_mass + std::min(1.0, dt / tau) * (target - st->augmented_mass)
+                                           : target;
     st->extra.clear();
-    if (config_.augmentation && payload_link_ >= 0 && st->held.valid && st->held.mass > 0) {
-      st->extra.push_back({payload_link_, st->held.mass, sensor_in_link_ * st->held.com});
+    if (config_.augmentation && payload_link_ >= 0 && st->held.valid && st->augmented_mass > 0) {
+      st->extra.push_back({payload_link_, st->augmented_mass, sensor_in_link_ * st->held.com});
     }
     UpdateCenterOfMass(*model_, st->extra, &st->data);
     st->com = st->data.com;

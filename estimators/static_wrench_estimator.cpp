@@ -111,7 +111,11 @@ class StaticWrenchEstimator final : public PayloadEstimator {
     } else {
       e.com = config_.com_prior;
     }
-    e.valid = st.count == ring.size();
+    // In free fall (the first instant of a drop, or a log's gap) the wrench says nothing about
+    // the mass: eq. 6 would divide by a vanishing acceleration.
+    const bool falling = total.norm() < 1.0;
+    if (falling) e.mass = 0.0;
+    e.valid = st.count == ring.size() && !falling;
     st.moving = s.has_motion && (s.accel.norm() > config_.motion.accel || s.omega.norm() > config_.motion.omega ||
                                  s.alpha.norm() > config_.motion.alpha);
     e.confidence = e.valid ? (st.moving ? config_.motion.confidence : 1.0) : 0.0;
