@@ -18,6 +18,29 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DEIGEN_NO_DEBUG" CACHE STRING "Release flags (
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DEIGEN_NO_DEBUG" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
 
 option(COUNTERPOISE_BUILD_TESTS "Build the unit tests and benchmarks" ON)
+option(COUNTERPOISE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (the asan preset)" OFF)
+option(COUNTERPOISE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the asan preset)" OFF)
+
+if(COUNTERPOISE_SANITIZE)
+  # Every target, the shared library and the plugins included; the Debian libraries stay
+  # uninstrumented, which ASan and UBSan allow. A UB report aborts, so that a test fails on it.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    # GCC defines this under -fsanitize=address and clang 14 does not; code that must step aside
+    # for ASan's allocator tests it (tests/support/allocation_counter.h).
+    add_compile_definitions(__SANITIZE_ADDRESS__=1)
+  endif()
+endif()
+if(COUNTERPOISE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COUNTERPOISE_FUZZ needs clang (libFuzzer), found ${CMAKE_CXX_COMPILER_ID}: "
+                        "use the asan preset")
+  endif()
+  # Coverage feedback from the loaders inside the library; libFuzzer's own main is linked into the
+  # fuzz targets only (tests/fuzz), so the other executables keep theirs.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 
@@ -81,5 +104,8 @@ add_subdirectory(controllers)
 if(COUNTERPOISE_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(COUNTERPOISE_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 include(cmake/install.cmake)

@@ -7,6 +7,8 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "core/kinematics.h"
 #include "core/model_description.h"
@@ -81,20 +83,66 @@ Matrix6d TwistTransform(const Eigen::Vector3d& r) {
   return X;
 }
 
-// x = (AᵀA + λ²I)⁻¹ Aᵀ b for a small square or tall A.
-template <class MatA, class VecB>
-Eigen::VectorXd DampedSolve(const MatA& A, const VecB& b, double lambda) {
-  Eigen::MatrixXd normal = A.transpose() * A;
-  normal.diagonal().array() += lambda * lambda;
-  return normal.llt().solve(A.transpose() * b);
+// The control tick allocates nothing once a run's state exists: every matrix the resolvers need
+// is preallocated in ComZmpController::State, products are assigned with noalias() and
+// decompositions compute() into storage sized up front. Each step below is written so that Eigen
+// evaluates it exactly as the plain expression it replaces would (same kernels, same temporary
+// types, same order of operations), so results are bit-for-bit those of the allocating code:
+// where Eigen would have made a temporary, the temporary is named and kept in the state.
+
+// Storage of a damped least-squares solve or pseudo-inverse for an A of fixed dimensions.
+struct DampedWork {
+  DampedWork(Eigen::Index rows, Eigen::Index cols)
+      : normal(rows, rows), llt(rows), inverse(rows, rows), pinv(cols, rows) {}
+  Eigen::MatrixXd normal;          // AAᵀ + λ²I (or AᵀA + λ²I for a solve)
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd inverse;         // (AAᵀ + λ²I)⁻¹
+  Eigen::MatrixXd pinv;            // A⁺
+};
+
+// x = (AᵀA + λ²I)⁻¹ Aᵀ b for the 6 × 6 system of eq. 4 (work: 6 × 6).
+void DampedSolve(const Matrix6d& A, const Vector6d& b, double lambda, DampedWork* work, Eigen::VectorXd* x) {
+  work->normal.noalias() = A.transpose() * A;
+  work->normal.diagonal().array() += lambda * lambda;
+  work->llt.compute(work->normal);
+  *x = work->llt.solve(A.transpose() * b);
 }
 
-// A⁺ = Aᵀ(AAᵀ + λ²I)⁻¹ for a wide A.
-Eigen::MatrixXd DampedPseudoInverse(const Eigen::MatrixXd& A, double lambda) {
-  Eigen::MatrixXd normal = A * A.transpose();
-  normal.diagonal().array() += lambda * lambda;
-  return A.transpose() * normal.llt().solve(Eigen::MatrixXd::Identity(A.rows(), A.rows()));
+// A⁺ = Aᵀ(AAᵀ + λ²I)⁻¹ for a wide A, into work->pinv.
+void DampedPseudoInverse(const Eigen::MatrixXd& A, double lambda, DampedWork* work) {
+  work->normal.noalias() = A * A.transpose();
+  work->normal.diagonal().array() += lambda * lambda;
+  work->llt.compute(work->normal);
+  work->inverse = work->llt.solve(Eigen::MatrixXd::Identity(A.rows(), A.rows()));
+  work->pinv.noalias() = A.transpose() * work->inverse;
 }
+
+// The type Eigen evaluates −J⁺·X into when it is the left factor of a product (kept so that the
+// product after it runs the same fixed-inner-size kernel as the single expression −J⁺·X·B did).
+using PinvTimesTwist = Eigen::Matrix<double, Eigen::Dynamic, 6>;
+static_assert(std::is_same_v<PinvTimesTwist,
+                             Eigen::internal::plain_object_eval<decltype(-std::declval<const Eigen::MatrixXd&>() *
+                                                                         std::declval<const Matrix6d&>())>::type>,
+              "the temporary Eigen would evaluate -J+ X into");
+
+// Work space of one section with an embedded Cartesian motion (m joints): J_i, J_i⁺, D_i, k_i
+// and the CoM terms of eq. 4.
+struct CartesianWork {
+  CartesianWork(int section, Eigen::Index m)
+      : section(section), Ji(6, m), pinv(6, m), neg_pinv(m, 6), pinv_twist(m, 6), D(m, 6), k(m), posture(m),
+        projector(m, m), JGi(3, m), JGi_D(3, 6), JGi_k(3), qi(m) {}
+  int section;
+  Eigen::MatrixXd Ji;
+  DampedWork pinv;
+  Eigen::MatrixXd neg_pinv;    // −J_i⁺
+  PinvTimesTwist pinv_twist;   // −J_i⁺·X_i
+  Eigen::MatrixXd D;           // D_i = −J_i⁺·X_i·B
+  Eigen::VectorXd k, posture;  // k_i and the posture velocity it projects
+  Eigen::MatrixXd projector;   // I − J_i⁺·J_i
+  Eigen::MatrixXd JGi, JGi_D;  // J_G,i and J_G,i·D_i
+  Eigen::VectorXd JGi_k;       // J_G,i·k_i
+  Eigen::VectorXd qi;          // q̇_i
+};
 
 struct Section {
   std::string name, kind;
@@ -155,6 +203,11 @@ class ComZmpController final : public BalanceController {
         sensor_in_link_ = Pose::FromXyzRpy(s.position, s.rpy);
       }
     }
+    // The sections with an embedded Cartesian motion, in section order (the order eq. 4 sums them).
+    for (std::size_t i = 0; i < sections_.size(); ++i) {
+      if (static_cast<int>(i) == base_) continue;
+      if (static_cast<int>(i) == other_leg_ || sections_[i].cartesian) cartesian_.push_back(static_cast<int>(i));
+    }
     lower_.resize(model_->num_joints());
     upper_.resize(model_->num_joints());
     for (int j = 0; j < model_->num_joints(); ++j) {
@@ -164,9 +217,26 @@ class ComZmpController final : public BalanceController {
   }
 
   struct State : ComponentState {
-    explicit State(const KinematicModel& model) : data(model), data0(model) {}
+    explicit State(const KinematicModel& model)
+        : data(model), data0(model),
+          point_jacobian(6, model.num_joints()),
+          resolved(model.num_joints()),
+          JG1(3, 6), JGM(3, 6), base_solve(6, 6), qd1(6),
+          A(18, 6 + model.num_joints()), b(18), whole_body(18, 6 + model.num_joints()),
+          posture(6 + model.num_joints()), A_posture(18), x(6 + model.num_joints()) {}
     KinematicData data, data0;  // world kinematics; kinematics with the root at the origin
     Eigen::VectorXd q0, q_cmd, qd;
+    // Resolver work space (allocated once, see DampedWork).
+    Matrix6Xd point_jacobian;
+    Eigen::VectorXd resolved;  // the resolver's joint velocities, before limits
+    Eigen::MatrixXd JG1, JGM;  // MECoM: the base section's CoM columns and J_G,M
+    std::vector<CartesianWork> cartesian;
+    DampedWork base_solve;
+    Eigen::VectorXd qd1;
+    Eigen::MatrixXd A;         // whole body: constraints and tasks over [ẋ_o; q̇]
+    Eigen::VectorXd b;
+    DampedWork whole_body;
+    Eigen::VectorXd posture, A_posture, x;
     Eigen::Vector3d foot_anchor = Eigen::Vector3d::Zero();  // support foot in the world
     bool anchored = false;
     Eigen::Matrix3d base_rotation0 = Eigen::Matrix3d::Identity();
@@ -190,6 +260,8 @@ class ComZmpController final : public BalanceController {
     state->q0 = info_.initial_q;
     state->q_cmd = info_.initial_q;
     state->qd = Eigen::VectorXd::Zero(info_.initial_q.size());
+    for (int i : cartesian_) state->cartesian.emplace_back(i, static_cast<Eigen::Index>(sections_[i].joints.size()));
+    state->extra.reserve(1);  // the held object, once there is an estimate
     (void)first;
     return state;
   }
@@ -224,9 +296,11 @@ class ComZmpController final : public BalanceController {
     // Eq. 5, horizontally, errors desired − actual; the CoM height is held.
     Eigen::Vector2d com_ref = st.com_ref.head<2>();
     if (config_.reference == "shift") {
-      // The previous approach: the measured ZMP deviation moves the CoM reference toward it.
-      st.shift += dt * config_.k_shift * ((s.zmp.valid ? s.zmp.position : st.zmp_ref) - st.zmp_ref - st.shift);
-      com_ref += st.shift;
+      // The previous approach: the reference CoM is moved away from the ZMP deviation for as
+      // long as there is one (integral action), until the measured ZMP is back at its reference.
+      // It converges for K_G > K_z, with time constant (K_G − K_z)/(k_shift·K_G) (docs/mecom.md).
+      st.shift += dt * config_.k_shift * ((s.zmp.valid ? s.zmp.position : st.zmp_ref) - st.zmp_ref);
+      com_ref -= st.shift;
     }
     const Eigen::Vector2d zmp = s.zmp.valid ? s.zmp.position : st.zmp_ref;
     Eigen::Vector3d com_velocity;
@@ -237,8 +311,12 @@ class ComZmpController final : public BalanceController {
     const Eigen::AngleAxisd error(st.base_rotation0 * R.transpose());
     const Eigen::Vector3d omega = config_.k_orientation * error.angle() * error.axis();
 
-    const Eigen::VectorXd qd = config_.resolver == "mecom" ? ResolveMecom(st, com_velocity, omega)
-                                                           : ResolveWholeBody(st, com_velocity, omega);
+    if (config_.resolver == "mecom") {
+      ResolveMecom(st, com_velocity, omega);
+    } else {
+      ResolveWholeBody(st, com_velocity, omega);
+    }
+    const Eigen::VectorXd& qd = st.resolved;
     // Speed limit (scaled as a whole, so the motion keeps its direction), then joint limits.
     const double fastest = qd.cwiseAbs().maxCoeff();
     const double scale = fastest > config_.max_joint_speed ? config_.max_joint_speed / fastest : 1.0;
@@ -262,8 +340,8 @@ class ComZmpController final : public BalanceController {
   void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
     const State& st = base_state.As<State>();
     const Eigen::Vector2d shift = config_.reference == "shift" ? st.shift : Eigen::Vector2d::Zero();
-    row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() + shift.x(),
-                             st.com_ref.y() + shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
+    row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() - shift.x(),
+                             st.com_ref.y() - shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
                              st.extra.empty() ? 0.0 : st.extra.front().mass, static_cast<double>(st.saturated)});
   }
 
@@ -308,87 +386,90 @@ class ComZmpController final : public BalanceController {
   }
 
   // MECoM (eq. 3–4): the support leg fixes the pelvis motion, the other foot and any Cartesian arm
-  // embed their motions, joint sections hold; solve for the support leg, then the rest.
-  Eigen::VectorXd ResolveMecom(State& st, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega) const {
+  // embed their motions, joint sections hold; solve for the support leg, then the rest. Writes
+  // st.resolved.
+  void ResolveMecom(State& st, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega) const {
     const KinematicData& d = st.data;
-    const int n = model_->num_joints();
     const Eigen::Vector3d p_o = d.pose[root_].translation;
-    Matrix6Xd J(6, n);
-    auto section_jacobian = [&](const Section& sec, Matrix6Xd* full) {
-      CalcPointJacobian(*model_, d, sec.end_link, Eigen::Vector3d::Zero(), full);
-      Eigen::MatrixXd Ji(6, sec.joints.size());
-      for (std::size_t k = 0; k < sec.joints.size(); ++k) Ji.col(k) = full->col(sec.joints[k]);
-      return Ji;
+    Matrix6Xd& J = st.point_jacobian;
+    // J_i: the section's columns of the end frame's point Jacobian; J_G,i: its CoM columns.
+    auto section_jacobian = [&](const Section& sec, auto* Ji) {
+      CalcPointJacobian(*model_, d, sec.end_link, Eigen::Vector3d::Zero(), &J);
+      for (std::size_t k = 0; k < sec.joints.size(); ++k) Ji->col(k) = J.col(sec.joints[k]);
     };
-    auto com_columns = [&](const Section& sec) {
-      Eigen::MatrixXd JG(3, sec.joints.size());
-      for (std::size_t k = 0; k < sec.joints.size(); ++k) JG.col(k) = d.com_jacobian.col(sec.joints[k]);
-      return JG;
+    auto com_columns = [&](const Section& sec, Eigen::MatrixXd* JG) {
+      for (std::size_t k = 0; k < sec.joints.size(); ++k) JG->col(k) = d.com_jacobian.col(sec.joints[k]);
     };
 
     const Section& leg1 = sections_[base_];
-    const Matrix6d J1 = section_jacobian(leg1, &J);
+    Matrix6d J1;
+    section_jacobian(leg1, &J1);
     const Matrix6d X1 = TwistTransform(d.pose[leg1.end_link].translation - p_o);
     // Support foot still: X1·ẋ_o + J1·q̇1 = 0  →  ẋ_o = B·q̇1.
     const Matrix6d B = -X1.inverse() * J1;
 
-    Eigen::MatrixXd JGM(3, 6);
-    JGM = (Eigen::Matrix<double, 3, 6>() << Eigen::Matrix3d::Identity(), -Skew(d.com - p_o)).finished() * B +
-          com_columns(leg1);
+    com_columns(leg1, &st.JG1);
+    st.JGM = d.com_base_jacobian * B + st.JG1;
     Eigen::Vector3d known = Eigen::Vector3d::Zero();
-    // Embedded Cartesian motions: q̇_i = J_i⁺(ẋ_di − X_i·B·q̇1) (+ a posture task in J_i's null space).
-    std::vector<std::pair<int, Eigen::MatrixXd>> coupled;  // section → D_i (q̇_i = D_i·q̇1 + k_i)
-    std::vector<std::pair<int, Eigen::VectorXd>> offsets;
-    for (std::size_t i = 0; i < sections_.size(); ++i) {
-      const Section& sec = sections_[i];
-      if (static_cast<int>(i) == base_) continue;
-      const bool cartesian = static_cast<int>(i) == other_leg_ || sec.cartesian;
-      if (!cartesian) continue;  // a held joint section adds nothing: q̇_di = 0
-      const Eigen::MatrixXd Ji = section_jacobian(sec, &J);
+    // Embedded Cartesian motions: q̇_i = J_i⁺(ẋ_di − X_i·B·q̇1) (+ a posture task in J_i's null
+    // space) = D_i·q̇1 + k_i. A held joint section adds nothing: q̇_di = 0.
+    for (CartesianWork& w : st.cartesian) {
+      const Section& sec = sections_[w.section];
+      section_jacobian(sec, &w.Ji);
       const Matrix6d Xi = TwistTransform(d.pose[sec.end_link].translation - p_o);
-      const Eigen::MatrixXd Ji_pinv = DampedPseudoInverse(Ji, config_.damping);
-      const Eigen::MatrixXd D = -Ji_pinv * Xi * B;
-      Eigen::VectorXd k = Eigen::VectorXd::Zero(sec.joints.size());
+      DampedPseudoInverse(w.Ji, config_.damping, &w.pinv);
+      const Eigen::MatrixXd& Ji_pinv = w.pinv.pinv;
+      // Eigen evaluates the negated factor into a matrix of its own before the lazy product.
+      w.neg_pinv = -Ji_pinv;
+      w.pinv_twist.noalias() = w.neg_pinv * Xi;
+      w.D.noalias() = w.pinv_twist * B;
+      w.k.setZero();
       if (sec.joints.size() > 6) {
-        Eigen::VectorXd posture(sec.joints.size());
         for (std::size_t m = 0; m < sec.joints.size(); ++m) {
-          posture[m] = config_.k_posture * (st.q0[sec.joints[m]] - st.q_cmd[sec.joints[m]]);
+          w.posture[m] = config_.k_posture * (st.q0[sec.joints[m]] - st.q_cmd[sec.joints[m]]);
         }
-        k = (Eigen::MatrixXd::Identity(sec.joints.size(), sec.joints.size()) - Ji_pinv * Ji) * posture;
+        w.projector = Eigen::MatrixXd::Identity(w.Ji.cols(), w.Ji.cols());
+        w.projector.noalias() -= Ji_pinv * w.Ji;
+        w.k.noalias() = w.projector * w.posture;
       }
-      const Eigen::MatrixXd JGi = com_columns(sec);
-      JGM += JGi * D;
-      known += JGi * k;
-      coupled.emplace_back(static_cast<int>(i), D);
-      offsets.emplace_back(static_cast<int>(i), k);
+      com_columns(sec, &w.JGi);
+      w.JGi_D.noalias() = w.JGi * w.D;
+      st.JGM += w.JGi_D;
+      w.JGi_k.noalias() = w.JGi * w.k;
+      known += w.JGi_k;
     }
     Matrix6d A;
-    A.topRows<3>() = JGM;
+    A.topRows<3>() = st.JGM;
     A.bottomRows<3>() = B.bottomRows<3>();  // ω_o = [0 I]·B·q̇1
     Vector6d b;
     b.head<3>() = com_velocity - known;
     b.tail<3>() = omega;
-    const Eigen::VectorXd qd1 = DampedSolve(A, b, config_.damping);
+    DampedSolve(A, b, config_.damping, &st.base_solve, &st.qd1);
+    const Eigen::VectorXd& qd1 = st.qd1;
 
-    Eigen::VectorXd qd = Eigen::VectorXd::Zero(n);
+    Eigen::VectorXd& qd = st.resolved;
+    qd.setZero();
     for (std::size_t k = 0; k < leg1.joints.size(); ++k) qd[leg1.joints[k]] = qd1[k];
-    for (std::size_t c = 0; c < coupled.size(); ++c) {
-      const Section& sec = sections_[coupled[c].first];
-      const Eigen::VectorXd qi = coupled[c].second * qd1 + offsets[c].second;
-      for (std::size_t k = 0; k < sec.joints.size(); ++k) qd[sec.joints[k]] = qi[k];
+    for (CartesianWork& w : st.cartesian) {
+      const Section& sec = sections_[w.section];
+      w.qi.noalias() = w.D * qd1;
+      w.qi += w.k;
+      for (std::size_t k = 0; k < sec.joints.size(); ++k) qd[sec.joints[k]] = w.qi[k];
     }
-    return qd;
   }
 
   // The baseline: one damped pseudo-inverse over the pelvis twist and every joint, the feet held
   // still, the CoM velocity and the pelvis orientation as the task, the posture in its null space.
-  Eigen::VectorXd ResolveWholeBody(State& st, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega) const {
+  // Writes st.resolved.
+  void ResolveWholeBody(State& st, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega) const {
     const KinematicData& d = st.data;
     const int n = model_->num_joints();
     const Eigen::Vector3d p_o = d.pose[root_].translation;
-    Eigen::MatrixXd A = Eigen::MatrixXd::Zero(18, 6 + n);
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(18);
-    Matrix6Xd J(6, n);
+    Eigen::MatrixXd& A = st.A;
+    Eigen::VectorXd& b = st.b;
+    A.setZero();
+    b.setZero();
+    Matrix6Xd& J = st.point_jacobian;
     int row = 0;
     for (int leg : {base_, other_leg_}) {
       const int foot = sections_[leg].end_link;
@@ -397,18 +478,22 @@ class ComZmpController final : public BalanceController {
       A.block(row, 6, 6, n) = J;
       row += 6;
     }
-    A.block<3, 3>(row, 0) = Eigen::Matrix3d::Identity();
-    A.block<3, 3>(row, 3) = -Skew(d.com - p_o);
+    A.block<3, 6>(row, 0) = d.com_base_jacobian;
     A.block(row, 6, 3, n) = d.com_jacobian;
     b.segment<3>(row) = com_velocity;
     row += 3;
     A.block<3, 3>(row, 3) = Eigen::Matrix3d::Identity();
     b.segment<3>(row) = omega;
-    const Eigen::MatrixXd A_pinv = DampedPseudoInverse(A, config_.damping);
-    Eigen::VectorXd posture = Eigen::VectorXd::Zero(6 + n);
-    posture.tail(n) = config_.k_posture * (st.q0 - st.q_cmd);
-    const Eigen::VectorXd x = A_pinv * b + posture - A_pinv * (A * posture);
-    return x.tail(n);
+    DampedPseudoInverse(A, config_.damping, &st.whole_body);
+    const Eigen::MatrixXd& A_pinv = st.whole_body.pinv;
+    st.posture.setZero();
+    st.posture.tail(n) = config_.k_posture * (st.q0 - st.q_cmd);
+    // x = A⁺b + posture − A⁺(A·posture), in the order Eigen evaluates that expression.
+    st.x.noalias() = A_pinv * b;
+    st.x += st.posture;
+    st.A_posture.noalias() = A * st.posture;
+    st.x.noalias() -= A_pinv * st.A_posture;
+    st.resolved = st.x.tail(n);
   }
 
   Config config_;
@@ -416,6 +501,7 @@ class ComZmpController final : public BalanceController {
   const RobotModel* robot_ = nullptr;
   std::unique_ptr<KinematicModel> model_;
   std::vector<Section> sections_;
+  std::vector<int> cartesian_;  // sections with an embedded Cartesian motion (the other leg, Cartesian arms)
   int base_ = -1, other_leg_ = -1, root_ = -1, imu_link_ = -1, payload_link_ = -1;
   Pose sensor_in_link_;
   Eigen::VectorXd lower_, upper_;

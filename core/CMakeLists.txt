@@ -15,6 +15,8 @@ target_sources(counterpoise PRIVATE
   result_folder.cpp
   robot_description.cpp
   runner.cpp
+  sweep.cpp
+  sweep_runner.cpp
   trace.cpp
   zmp.cpp
 )
@@ -39,7 +41,8 @@ add_executable(counterpoise_cli
   cli/experiment_commands.cpp
   cli/estimator_commands.cpp
   cli/model_commands.cpp
-  cli/plot_commands.cpp)
+  cli/plot_commands.cpp
+  cli/sweep_commands.cpp)
 set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(counterpoise_cli PRIVATE ${COUNTERPOISE_WARNINGS})

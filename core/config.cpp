@@ -287,21 +287,32 @@ void ApplyOverride(YAML::Node& root, const std::string& key_path, const std::str
 
 YAML::Node LoadYamlFile(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file");
-  if (std::filesystem::is_directory(path, ec)) {
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) throw InputError(path + ": no such file");
+  // A folder on the way that cannot be searched is not the same as a missing file.
+  if (ec) throw InputError(path + ": cannot be read: " + ec.message());
+  if (status.type() == std::filesystem::file_type::directory) {
     throw InputError(path + ": expected a YAML file, found a directory");
   }
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot be read (permission denied?)");
   std::stringstream text;
   text << in.rdbuf();
+  if (in.bad()) throw InputError(path + ": cannot be read");
+  return ParseYaml(text.str(), path);
+}
+
+YAML::Node ParseYaml(const std::string& text, const std::string& source) {
   try {
-    YAML::Node node = YAML::Load(text.str());
+    YAML::Node node = YAML::Load(text);
     if (!node.IsDefined() || node.IsNull()) return YAML::Node(YAML::NodeType::Map);
     return node;
   } catch (const YAML::Exception& e) {
-    throw InputError(path + ":" + std::to_string(e.mark.line + 1) + ":" +
-                     std::to_string(e.mark.column + 1) + ": not valid YAML: " + e.msg);
+    // A mark is null (-1) when yaml-cpp cannot say where, e.g. for a document nested too deeply.
+    const std::string where =
+        e.mark.is_null() ? source
+                         : source + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1);
+    throw InputError(where + ": not valid YAML: " + e.msg);
   }
 }
 

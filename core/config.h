@@ -247,6 +247,9 @@ std::pair<std::string, std::string> ParseOverride(const std::string& argument);
 /// Loads a YAML file; throws InputError with the file, line and column of a syntax error.
 YAML::Node LoadYamlFile(const std::string& path);
 
+/// The same from YAML text; `source` names it in messages. An empty document is an empty map.
+YAML::Node ParseYaml(const std::string& text, const std::string& source);
+
 /// Emits a YAML node as block-style text ending in a newline.
 std::string EmitYaml(const YAML::Node& node);
 
@@ -291,7 +294,9 @@ void ConfigReader::Read(const std::string& key_path, const YAML::Node& node, T& 
     if (!node.IsMap()) Fail(key_path, node, "a map of names to numbers", detail::DescribeNode(node));
     T parsed;
     for (const auto& item : node) {
-      const std::string name = item.first.as<std::string>();
+      // yaml-cpp throws its own exception for a key that is a list or a map.
+      if (!item.first.IsScalar()) Fail(key_path, item.first, "a name as each key", detail::DescribeNode(item.first));
+      const std::string name = item.first.Scalar();
       double v = 0.0;
       ReadScalar(key_path + "." + name, item.second, v, spec);
       if (!parsed.emplace(name, v).second) {

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -52,6 +55,23 @@ std::map<std::string, int> IndexHeader(const std::vector<std::string>& header) {
   return index;
 }
 
+// An ifstream opens a folder without complaint and then reads nothing: say what is wrong instead.
+std::ifstream OpenCsv(const std::string& path, const char* what) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    throw InputError(path + ": no such file (expected " + what + " as CSV)");
+  }
+  if (status.type() == std::filesystem::file_type::directory) {
+    throw InputError(path + ": expected " + std::string(what) + " as a CSV file, found a folder");
+  }
+  std::ifstream in(path);
+  if (!in) {
+    throw InputError(path + ": cannot be read" + (ec ? ": " + ec.message() : std::string(" (permission denied?)")));
+  }
+  return in;
+}
+
 std::string Where(const std::string& path, long row, const std::string& column, int column_index) {
   return path + ":" + std::to_string(row) + ": column " + std::to_string(column_index + 1) + " (" + column + ")";
 }
@@ -69,8 +89,11 @@ const std::vector<std::string>& WristLogMotionColumns() {
 }
 
 WristLog ReadWristLog(const std::string& path, bool need_motion) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot be read");
+  std::ifstream in = OpenCsv(path, "a wrist log");
+  return ParseWristLog(in, path, need_motion);
+}
+
+WristLog ParseWristLog(std::istream& in, const std::string& path, bool need_motion) {
   std::string line;
   if (!std::getline(in, line)) throw InputError(path + ":1: empty file, expected a header row");
   const std::vector<std::string> header = SplitCsv(line);
@@ -160,15 +183,30 @@ WristLog ReadWristLog(const std::string& path, bool need_motion) {
 }
 
 void WriteEstimates(const std::string& path, const std::vector<TimedEstimate>& estimates) {
-  std::ofstream out(path);
-  if (!out) throw InputError(path + ": cannot be written");
-  out << "t,mass,com_x,com_y,com_z,valid\n";
-  for (const auto& e : estimates) {
-    out << detail::FormatDouble(e.t) << ',' << detail::FormatDouble(e.estimate.mass);
-    for (int i = 0; i < 3; ++i) out << ',' << detail::FormatDouble(e.estimate.com[i]);
-    out << ',' << (e.estimate.valid ? 1 : 0) << '\n';
+  // Written under a temporary name and renamed, so that a failed write never leaves half a file
+  // where an earlier one was.
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError(path + ": cannot be written");
+    out << "t,mass,com_x,com_y,com_z,valid\n";
+    for (const auto& e : estimates) {
+      out << detail::FormatDouble(e.t) << ',' << detail::FormatDouble(e.estimate.mass);
+      for (int i = 0; i < 3; ++i) out << ',' << detail::FormatDouble(e.estimate.com[i]);
+      out << ',' << (e.estimate.valid ? 1 : 0) << '\n';
+    }
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError(path + ": write failed");
+    }
   }
-  if (!out) throw InputError(path + ": write failed");
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw InputError(path + ": cannot be written: " + ec.message());
+  }
 }
 
 GroundTruth PayloadTruth::At(double time) const {
@@ -182,8 +220,11 @@ GroundTruth PayloadTruth::At(double time) const {
 }
 
 PayloadTruth ReadPayloadTruth(const std::string& trace_csv) {
-  std::ifstream in(trace_csv);
-  if (!in) throw InputError(trace_csv + ": cannot be read");
+  std::ifstream in = OpenCsv(trace_csv, "a trace.csv");
+  return ParsePayloadTruth(in, trace_csv);
+}
+
+PayloadTruth ParsePayloadTruth(std::istream& in, const std::string& trace_csv) {
   std::string line;
   if (!std::getline(in, line)) throw InputError(trace_csv + ":1: empty file, expected a header row");
   const std::vector<std::string> header = SplitCsv(line);
@@ -203,6 +244,14 @@ PayloadTruth ReadPayloadTruth(const std::string& trace_csv) {
       if (cols[k] >= static_cast<int>(cells.size()) || !ParseCell(cells[cols[k]], &v[k])) {
         throw InputError(Where(trace_csv, row, header[cols[k]], cols[k]) + ": expected a number");
       }
+    }
+    // At() looks times up by bisection, which needs them strictly increasing.
+    if (!(v[0] > (truth.t.empty() ? -std::numeric_limits<double>::infinity() : truth.t.back()))) {
+      std::ostringstream m;
+      m.precision(17);
+      m << Where(trace_csv, row, "t", cols[0]) << ": expected time to increase, found " << v[0];
+      if (!truth.t.empty()) m << " after " << truth.t.back();
+      throw InputError(m.str());
     }
     truth.t.push_back(v[0]);
     truth.mass.push_back(v[1]);

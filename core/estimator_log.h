@@ -9,6 +9,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -34,6 +35,9 @@ struct WristLog {
 /// Without `need_motion`, a row's motion is used when its motion cells are all numbers.
 WristLog ReadWristLog(const std::string& path, bool need_motion);
 
+/// The same from a stream (tests, fuzzing); `path` names it in messages.
+WristLog ParseWristLog(std::istream& in, const std::string& path, bool need_motion);
+
 /// One estimate at a sample time, as OUT.csv has it.
 struct TimedEstimate {
   double t = 0.0;
@@ -54,6 +58,9 @@ struct PayloadTruth {
 
 /// Reads t, true_payload_mass, true_payload_com_x/y/z from a trace.csv.
 PayloadTruth ReadPayloadTruth(const std::string& trace_csv);
+
+/// The same from a stream; `trace_csv` names it in messages.
+PayloadTruth ParsePayloadTruth(std::istream& in, const std::string& trace_csv);
 
 struct ReplayResult {
   std::vector<TimedEstimate> estimates;

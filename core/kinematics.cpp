@@ -98,6 +98,12 @@ void UpdateCenterOfMass(const KinematicModel& model, const std::vector<PointMass
   const int root = order.front();
   data->mass = data->subtree_mass[root];
   data->com = data->subtree_moment[root] / data->mass;
+  // v_G = v_o + ω_o × (p_G − p_o) = v_o − [(p_G − p_o)×] ω_o.
+  const Eigen::Vector3d r = data->com - data->pose[root].translation;
+  Eigen::Matrix3d skew;
+  skew << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
+  data->com_base_jacobian.leftCols<3>().setIdentity();
+  data->com_base_jacobian.rightCols<3>() = -skew;
   for (int j = 0; j < model.num_joints(); ++j) {
     const int l = model.joint_link(j);
     const double m = data->subtree_mass[l];

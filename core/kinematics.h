@@ -65,6 +65,9 @@ struct KinematicData {
   double mass = 0.0;                         ///< whole body, point masses included
   Eigen::Vector3d com = Eigen::Vector3d::Zero();
   Eigen::Matrix3Xd com_jacobian;             ///< ∂com/∂q, base held fixed (3 × joints)
+  /// ∂ṗ_G/∂[v_o; ω_o] for the root link's twist (its origin's linear velocity, its angular
+  /// velocity, world axes): [I, −[(p_G − p_o)×]], the base block of eq. 3.
+  Eigen::Matrix<double, 3, 6> com_base_jacobian = Eigen::Matrix<double, 3, 6>::Zero();
 };
 
 /// Forward kinematics: every link pose, joint axes and origins for joint angles q (order of the
@@ -72,8 +75,8 @@ struct KinematicData {
 void UpdateKinematics(const KinematicModel& model, const Eigen::VectorXd& q, const Pose& base,
                       KinematicData* data);
 
-/// Whole-body CoM and its 3×n Jacobian with respect to the joint angles, base fixed, after
-/// UpdateKinematics. `extra` point masses (a held object) count as parts of their links, so
+/// Whole-body CoM, its 3×n Jacobian with respect to the joint angles (base fixed) and its base
+/// block (eq. 3), after UpdateKinematics. Allocates nothing. `extra` point masses (a held object) count as parts of their links, so
 /// every joint that carries them sees them in its column. O(n): subtree masses and moments
 /// accumulated from the leaves, column j = a_j × (c_j − o_j)·m_j / M for a revolute joint (a_j its
 /// axis, o_j its origin, m_j and c_j its subtree's mass and CoM), a_j·m_j / M for a prismatic one.

@@ -297,7 +297,13 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
   if (HasExtension(given, {".yaml", ".yml"})) {
     description_file = given;
   } else if (HasExtension(given, {".urdf"})) {
-    if (!fs::exists(given, ec)) throw InputError(name_or_path + ": no such file (expected a URDF)");
+    if (!fs::exists(given, ec)) {
+      // A folder on the way that cannot be searched is not the same as a missing file.
+      if (ec && ec != std::errc::no_such_file_or_directory) {
+        throw InputError(name_or_path + ": cannot be read: " + ec.message());
+      }
+      throw InputError(name_or_path + ": no such file (expected a URDF)");
+    }
     urdf_override = given.string();
     const fs::path beside = fs::path(given).replace_extension(".yaml");
     const fs::path builtin = fs::path(BuiltinModelDir()) / (given.stem().string() + ".yaml");

@@ -125,7 +125,9 @@ const char* NameOf(const TiXmlElement* element) { return element->Attribute("nam
 
 ScannedUrdf ScanStructure(const std::string& xml, const std::string& source) {
   TiXmlDocument doc;
-  doc.Parse(xml.c_str(), nullptr, TIXML_ENCODING_UTF8);
+  // The encoding urdfdom parses with (its default): with another one, bytes that are not valid
+  // UTF-8 decode differently, and the two parses would disagree on names.
+  doc.Parse(xml.c_str(), nullptr, TIXML_DEFAULT_ENCODING);
   if (doc.Error()) {
     throw InputError(source + ":" + std::to_string(doc.ErrorRow()) + ":" +
                      std::to_string(doc.ErrorCol()) + ": not valid XML: " + doc.ErrorDesc());
@@ -255,6 +257,12 @@ urdf::ModelInterfaceSharedPtr ParseWithUrdfdom(const std::string& xml, const std
   return model;
 }
 
+std::string FormatPose(const urdf::Pose& p) {
+  return "xyz (" + FormatNumber(p.position.x) + ", " + FormatNumber(p.position.y) + ", " +
+         FormatNumber(p.position.z) + "), quaternion (" + FormatNumber(p.rotation.x) + ", " +
+         FormatNumber(p.rotation.y) + ", " + FormatNumber(p.rotation.z) + ", " + FormatNumber(p.rotation.w) + ")";
+}
+
 Eigen::Matrix3d ToMatrix(const urdf::Rotation& r) {
   return Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
 }
@@ -302,7 +310,9 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source) {
   std::vector<ElementPlace> link_places, joint_places;
   for (const auto& [name, place] : scanned.links) {
     urdf::LinkConstSharedPtr in = model->getLink(name);
-    CP_CHECK(in != nullptr, "urdfdom lost link " + name);
+    // Input-dependent, so bad input rather than an internal check: urdfdom read the file into
+    // other names than the structural scan did.
+    if (in == nullptr) Fail(source, place, "link " + Quote(name), "urdfdom reads no link of this name; use plain names");
     LinkDescription link;
     link.name = name;
     if (in->inertial) {
@@ -314,6 +324,9 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source) {
       LinkInertial inertial;
       inertial.mass = i.mass;
       const Pose origin = ToPose(i.origin);
+      if (!origin.translation.allFinite() || !origin.rotation.allFinite()) {
+        Fail(source, place, element, "expected a finite <inertial><origin>, found " + FormatPose(i.origin));
+      }
       inertial.com = origin.translation;
       Eigen::Matrix3d in_origin;
       in_origin << i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz;
@@ -329,7 +342,10 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source) {
   }
   for (const auto& scanned_joint : scanned.joints) {
     urdf::JointConstSharedPtr in = model->getJoint(scanned_joint.name);
-    CP_CHECK(in != nullptr, "urdfdom lost joint " + scanned_joint.name);
+    if (in == nullptr) {
+      Fail(source, scanned_joint.place, "joint " + Quote(scanned_joint.name),
+           "urdfdom reads no joint of this name; use plain names");
+    }
     const std::string element = "joint " + Quote(scanned_joint.name);
     JointDescription joint;
     joint.name = scanned_joint.name;
@@ -346,6 +362,10 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source) {
     joint.parent_link = robot.FindLink(scanned_joint.parent);
     joint.child_link = robot.FindLink(scanned_joint.child);
     joint.origin = ToPose(in->parent_to_joint_origin_transform);
+    if (!joint.origin.translation.allFinite() || !joint.origin.rotation.allFinite()) {
+      Fail(source, scanned_joint.place, element,
+           "expected a finite <origin>, found " + FormatPose(in->parent_to_joint_origin_transform));
+    }
     if (joint.moves()) {
       const Eigen::Vector3d axis(in->axis.x, in->axis.y, in->axis.z);
       const double norm = axis.norm();
@@ -356,6 +376,15 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source) {
       }
       joint.axis = axis / norm;
       if (in->limits) {
+        const auto& limit = *in->limits;
+        for (const double v : {limit.lower, limit.upper, limit.effort, limit.velocity}) {
+          if (!std::isfinite(v)) {
+            Fail(source, scanned_joint.place, element,
+                 "expected finite <limit> values, found lower " + FormatNumber(limit.lower) + ", upper " +
+                     FormatNumber(limit.upper) + ", effort " + FormatNumber(limit.effort) + ", velocity " +
+                     FormatNumber(limit.velocity));
+          }
+        }
         joint.effort = in->limits->effort;
         joint.velocity = in->limits->velocity;
         if (joint.type != JointType::kContinuous) {
@@ -401,8 +430,15 @@ RobotDescription ParseUrdf(const std::string& xml, const std::string& source) {
 
 RobotDescription LoadUrdf(const std::string& path) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) throw InputError(path + ": no such file (expected a URDF)");
-  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": expected a URDF file, found a directory");
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    throw InputError(path + ": no such file (expected a URDF)");
+  }
+  // A folder on the way that cannot be searched is not the same as a missing file.
+  if (ec) throw InputError(path + ": cannot be read: " + ec.message());
+  if (status.type() == std::filesystem::file_type::directory) {
+    throw InputError(path + ": expected a URDF file, found a directory");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot be read (permission denied?)");
   std::stringstream text;

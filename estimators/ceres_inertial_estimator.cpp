@@ -65,7 +65,9 @@ struct CeresInertialConfig {
     a("robust_loss", robust_loss, Doc("loss on each sample's scaled residual").OneOf({"huber", "cauchy", "none"}));
     a("robust_scale", robust_scale, Doc("where the robust loss starts to bend [in sigmas]").Greater(0));
     a("max_iterations", max_iterations, Doc("Levenberg–Marquardt iterations a solve").Min(1));
-    a("com_prior", com_prior, Doc("CoM prior, for axes the window does not observe [m, sensor frame]"));
+    a("com_prior", com_prior,
+      Doc("CoM prior of a new load, for axes its first windows do not observe; later windows are held to "
+          "the load's last solution instead [m, sensor frame]"));
     a("com_prior_sigma", com_prior_sigma, Doc("its standard deviation [m]").Greater(0));
     a("inertia_prior_sigma", inertia_prior_sigma, Doc("prior std of each inertia entry, around 0 [kg·m²]").Greater(0));
     a("bias_force_prior_sigma", bias_force_prior_sigma, Doc("prior std of the force bias, around 0 [N]").Greater(0));
@@ -174,6 +176,11 @@ class CeresInertialEstimator final : public PayloadEstimator {
     double inertia[6] = {0, 0, 0, 0, 0, 0};
     double bias[6] = {0, 0, 0, 0, 0, 0};
     bool has_solution = false;
+    // Centre of the CoM prior: the last solution for the same load. A window without excitation
+    // says nothing about the CoM along gravity; the prior then keeps what earlier windows saw,
+    // instead of pulling that axis back to com_prior (a jump the controller would feel).
+    Eigen::Vector3d com_anchor = Eigen::Vector3d::Zero();
+    bool anchored = false;
     double last_solve_t = -1e300;
     int above = 0;
     long solves = 0, restarts = 0;
@@ -195,6 +202,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
       // Keep the samples that showed the change: they belong to the new load.
       while (static_cast<int>(st.window.size()) > config_.change.samples - 1) st.window.pop_front();
       st.has_solution = false;
+      st.anchored = false;
       st.above = 0;
       ++st.restarts;
       st.estimate.valid = false;
@@ -236,7 +244,8 @@ class CeresInertialEstimator final : public PayloadEstimator {
       problem.AddResidualBlock(new SampleCost(s, weight_, config_.estimate_inertia, config_.estimate_bias),
                                loss_.get(), blocks);
     }
-    problem.AddResidualBlock(new PriorCost(4, 1, config_.com_prior, Eigen::Vector3d::Constant(1.0 / config_.com_prior_sigma)),
+    problem.AddResidualBlock(new PriorCost(4, 1, st.anchored ? st.com_anchor : config_.com_prior,
+                                           Eigen::Vector3d::Constant(1.0 / config_.com_prior_sigma)),
                              nullptr, st.mass_com);
     if (config_.estimate_inertia) {
       problem.AddResidualBlock(new PriorCost(6, 0, Vector6::Zero(), Vector6::Constant(1.0 / config_.inertia_prior_sigma)),
@@ -269,6 +278,8 @@ class CeresInertialEstimator final : public PayloadEstimator {
       return;
     }
     FillEstimate(st);
+    st.com_anchor = st.estimate.com;
+    st.anchored = true;
   }
 
  private:

@@ -15,5 +15,6 @@ target_link_options(counterpoise_cvode PRIVATE "LINKER:--exclude-libs,ALL")
 target_sources(counterpoise PRIVATE
   pendulum_plant.cpp
   humanoid/stiction_contact.cpp
+  humanoid/time_stepper.cpp
   humanoid/humanoid_plant.cpp
 )

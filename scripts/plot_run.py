@@ -20,6 +20,7 @@ as in metrics.json. Any other run gets plot_overview.png: zmp_x and true_com_x (
 components unless they are all zero, and the payload mass when there is one) over time.
 
 Each PNG is written to a temporary name and renamed. The written paths are printed, one a line.
+Exit codes: 0, 2 when the folder's files cannot be plotted (bad input), 1 for any other failure.
 """
 
 import argparse
@@ -299,7 +300,11 @@ def main():
             written = plot_load_run(args.run_dir, trace, metrics, spec, u, args.dpi)
         else:
             written = plot_generic_run(args.run_dir, trace, metrics, spec, args.dpi)
-    except (PlotError, OSError) as error:
+    except PlotError as error:
+        # Exit code 2: the folder's files are bad input, which `counterpoise plot` reports as such.
+        print(f"plot_run.py: {error}", file=sys.stderr)
+        sys.exit(2)
+    except OSError as error:
         sys.exit(f"plot_run.py: {error}")
     for path in written:
         print(path)

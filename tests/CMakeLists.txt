@@ -16,6 +16,8 @@ counterpoise_test_plugin(duplicate_plugin)
 counterpoise_test_plugin(throwing_plugin)
 counterpoise_test_plugin(unresolved_plugin)
 counterpoise_test_plugin(wrong_version_plugin COUNTERPOISE_PLUGIN_API_VERSION=999)
+# Breaks at run time (segfault, abort, hang): the sweep tests' crashing run.
+counterpoise_test_plugin(crashing_plugin)
 # Not a plugin: a shared library without the API-version symbol.
 add_library(not_a_plugin MODULE plugins/not_a_plugin.cpp)
 set_target_properties(not_a_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_plugins)
@@ -29,6 +31,7 @@ add_executable(counterpoise_tests
   unit/cli_test.cpp
   unit/sundials_simbody_test.cpp
   unit/humanoid_plant_test.cpp
+  unit/integrator_test.cpp
   unit/kinematics_test.cpp
   unit/balance_controller_test.cpp
   unit/robot_description_test.cpp
@@ -38,9 +41,12 @@ add_executable(counterpoise_tests
   unit/estimator_log_test.cpp
   unit/estimator_conformance_test.cpp
   unit/plot_test.cpp
+  unit/bad_input_test.cpp
+  unit/fuzz_regression_test.cpp
+  fuzz/fuzz_harness.cpp
 )
 target_compile_options(counterpoise_tests PRIVATE ${COUNTERPOISE_WARNINGS})
-target_include_directories(counterpoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_include_directories(counterpoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
 target_compile_definitions(counterpoise_tests PRIVATE
   COUNTERPOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   COUNTERPOISE_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
@@ -50,6 +56,55 @@ target_link_libraries(counterpoise_tests PRIVATE
   GTest::gtest GTest::gmock GTest::gtest_main)
 add_dependencies(counterpoise_tests counterpoise_cli not_a_plugin ${COUNTERPOISE_TEST_PLUGINS})
 gtest_discover_tests(counterpoise_tests
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600)
+
+# Sweeps run the command line in many processes; their own executable keeps them apart from the
+# in-process suites.
+add_executable(counterpoise_sweep_tests unit/sweep_test.cpp)
+target_compile_options(counterpoise_sweep_tests PRIVATE ${COUNTERPOISE_WARNINGS})
+target_include_directories(counterpoise_sweep_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(counterpoise_sweep_tests PRIVATE
+  COUNTERPOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  COUNTERPOISE_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/test_plugins"
+  COUNTERPOISE_CLI="$<TARGET_FILE:counterpoise_cli>")
+target_link_libraries(counterpoise_sweep_tests PRIVATE
+  counterpoise yaml-cpp nlohmann_json::nlohmann_json GTest::gtest GTest::gmock GTest::gtest_main)
+add_dependencies(counterpoise_sweep_tests counterpoise_cli crashing_plugin)
+gtest_discover_tests(counterpoise_sweep_tests
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 300)
+# docs/sweeps.md's sbatch script on a single-node Slurm started for the test; skipped (exit 77,
+# with the reason) where Slurm cannot be started.
+add_test(NAME SweepSlurm.JobArrayMergedEqualsLocalSweep
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_sweep_test.sh $<TARGET_FILE:counterpoise_cli>
+          ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/slurm_test)
+set_tests_properties(SweepSlurm.JobArrayMergedEqualsLocalSweep PROPERTIES
+  TIMEOUT 420 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The paper's three conditions at full length against tests/golden/ (about two minutes on two
+# cores): the suite's one test that runs the paper experiments as a sweep.
+add_executable(counterpoise_golden_tests unit/golden_test.cpp)
+target_compile_options(counterpoise_golden_tests PRIVATE ${COUNTERPOISE_WARNINGS})
+target_include_directories(counterpoise_golden_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(counterpoise_golden_tests PRIVATE
+  COUNTERPOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}" COUNTERPOISE_CLI="$<TARGET_FILE:counterpoise_cli>")
+target_link_libraries(counterpoise_golden_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest GTest::gtest_main)
+add_dependencies(counterpoise_golden_tests counterpoise_cli)
+gtest_discover_tests(counterpoise_golden_tests
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+  DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 LABELS golden)
+
+# Its own executable: it replaces malloc for the whole process to count allocations
+# (support/allocation_counter.h).
+add_executable(counterpoise_allocation_tests unit/allocation_test.cpp)
+target_compile_options(counterpoise_allocation_tests PRIVATE ${COUNTERPOISE_WARNINGS})
+target_include_directories(counterpoise_allocation_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(counterpoise_allocation_tests PRIVATE COUNTERPOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_link_libraries(counterpoise_allocation_tests PRIVATE counterpoise yaml-cpp GTest::gtest GTest::gtest_main)
+gtest_discover_tests(counterpoise_allocation_tests
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
   DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600)

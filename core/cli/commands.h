@@ -26,5 +26,7 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands);
 void AddModelCommands(CLI::App& app, std::vector<Command>* commands);
 /// plot.
 void AddPlotCommands(CLI::App& app, std::vector<Command>* commands);
+/// sweep (and sweep-run, the process of one run of a sweep).
+void AddSweepCommands(CLI::App& app, std::vector<Command>* commands);
 
 }  // namespace counterpoise::cli

@@ -1,6 +1,7 @@
 // `counterpoise estimate | evaluate-estimators`: payload estimators on recorded logs, and every
 // estimator through the same scenarios on the simulated robot.
 #include <algorithm>
+#include <any>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -34,11 +35,15 @@ bool HasKey(const ComponentEntry<PayloadEstimator>& entry, const std::string& ke
   return false;
 }
 
-// Builds estimator `type` from `--set` overrides "TYPE.key.path=value" (the keys of an experiment's
-// estimator section), plus `extra` keys applied first where the estimator has them.
-std::unique_ptr<PayloadEstimator> BuildEstimator(const std::string& type, const std::vector<std::string>& overrides,
-                                                 const std::map<std::string, std::string>& extra,
-                                                 const PlantInfo* plant) {
+struct EstimatorChoice {
+  const ComponentEntry<PayloadEstimator>* entry = nullptr;
+  std::any config;
+};
+
+// Reads the config of estimator `type` from `--set` overrides "TYPE.key.path=value" (the keys of
+// an experiment's estimator section), plus `extra` keys applied first where the estimator has them.
+EstimatorChoice ReadEstimatorConfig(const std::string& type, const std::vector<std::string>& overrides,
+                                    const std::map<std::string, std::string>& extra) {
   const auto& registry = GetRegistry<PayloadEstimator>();
   const auto& entry = registry.Get(type);
   YAML::Node root(YAML::NodeType::Map);
@@ -70,10 +75,65 @@ std::unique_ptr<PayloadEstimator> BuildEstimator(const std::string& type, const 
     if (name == "type") continue;
     registry.Get(name).read_config(source, item.second, "estimator." + name);
   }
-  const std::any config = entry.read_config(source, Lookup(root["estimator"], type), "estimator." + type);
+  return {&entry, entry.read_config(source, Lookup(root["estimator"], type), "estimator." + type)};
+}
+
+std::unique_ptr<PayloadEstimator> BuildEstimator(const std::string& type, const std::vector<std::string>& overrides,
+                                                 const std::map<std::string, std::string>& extra,
+                                                 const PlantInfo* plant) {
+  const EstimatorChoice choice = ReadEstimatorConfig(type, overrides, extra);
   BuildContext context;
   context.plant = plant;
-  return CreateComponent(entry, config, context);
+  return CreateComponent(*choice.entry, choice.config, context);
+}
+
+// Where `estimate` writes: refused before any work if it would replace a file unasked, overwrite
+// its own input, or land in a folder that is not there.
+void CheckEstimateOutput(const std::filesystem::path& out, const std::filesystem::path& log, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(out, ec);
+  if (status.type() == fs::file_type::directory) {
+    throw InputError("--out " + out.string() + ": expected a CSV file to write, found a folder");
+  }
+  if (fs::exists(status)) {
+    if (fs::equivalent(out, log, ec)) {
+      throw InputError("--out " + out.string() + ": it is the --log being read; choose another file");
+    }
+    if (!force) {
+      throw InputError("--out " + out.string() + ": the file exists; choose another --out or pass --force to replace it");
+    }
+  }
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  if (!fs::is_directory(parent, ec)) {
+    throw InputError("--out " + out.string() + ": the folder " + parent.string() + " does not exist");
+  }
+}
+
+// The folder of `evaluate-estimators`: created, or reused only when asked and when it is one.
+void PrepareEvaluateFolder(const std::filesystem::path& out, bool force) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status status = fs::status(out, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status)) throw InputError("--out " + out.string() + ": expected a folder, found a file");
+    const bool empty = fs::is_empty(out, ec);
+    if (ec) throw InputError("--out " + out.string() + ": cannot be read: " + ec.message());
+    if (!empty) {
+      if (!force) {
+        throw InputError("--out " + out.string() +
+                         ": the folder exists and is not empty; choose another --out or pass --force to "
+                         "replace its scenario runs and estimators.csv");
+      }
+      if (!fs::exists(out / "estimators.csv", ec) && !fs::exists(out / "scenarios", ec)) {
+        throw InputError("--out " + out.string() +
+                         ": --force replaces only an earlier evaluate-estimators folder (estimators.csv, "
+                         "scenarios/), and this one has neither; choose another --out");
+      }
+    }
+  }
+  fs::create_directories(out, ec);
+  if (ec) throw InputError("--out " + out.string() + ": cannot be created: " + ec.message());
 }
 
 std::string FormatNumber(double v, int precision) {
@@ -228,6 +288,7 @@ struct EvaluateOptions {
   std::vector<std::string> overrides;
   std::vector<std::string> only;
   std::string out_dir = "results/evaluate-estimators";
+  bool force = false;
 };
 
 int EvaluateEstimators(const EvaluateOptions& o) {
@@ -239,8 +300,10 @@ int EvaluateEstimators(const EvaluateOptions& o) {
     for (const auto& c : Cases()) known |= c.name == name;
     if (!known) throw InputError("--scenarios: no scenario named '" + name + "'");
   }
+  // Every estimator's keys are checked before the first simulation, which takes seconds.
+  for (const auto& name : o.estimators) ReadEstimatorConfig(name, o.overrides, {});
   const std::filesystem::path out(o.out_dir);
-  std::filesystem::create_directories(out);
+  PrepareEvaluateFolder(out, o.force);
 
   struct Row {
     std::string scenario, estimator;
@@ -318,6 +381,7 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
   struct EstimateOptions {
     std::string estimator, log, out;
     std::vector<std::string> overrides;
+    bool force = false;
   };
   auto e = std::make_shared<EstimateOptions>();
   CLI::App* estimate = app.add_subcommand("estimate", "run a payload estimator on a recorded wrist log");
@@ -328,8 +392,10 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
                        "IN.csv: t, fx, fy, fz, tx, ty, tz, gx, gy, gz [, ax, ay, az, wx, wy, wz, dwx, dwy, dwz]")
       ->required();
   estimate->add_option("--out", e->out, "OUT.csv: t, mass, com_x, com_y, com_z, valid")->required();
+  estimate->add_flag("--force", e->force, "replace an existing OUT.csv");
   commands->push_back({estimate, [e] {
     const auto estimator = BuildEstimator(e->estimator, e->overrides, {}, nullptr);
+    CheckEstimateOutput(e->out, e->log, e->force);
     if (estimator->needs_ground_truth()) {
       throw InputError("--estimator " + e->estimator + ": it reads ground truth, which a recorded log does not have");
     }
@@ -350,6 +416,7 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   evaluate->add_option("--scenarios", o->only, "only these scenarios")->delimiter(',');
   evaluate->add_option("--out", o->out_dir, "folder for the scenario runs and estimators.csv");
+  evaluate->add_flag("--force", o->force, "replace the scenario runs and estimators.csv of an earlier --out");
   commands->push_back({evaluate, [o] { return EvaluateEstimators(*o); }});
 }
 

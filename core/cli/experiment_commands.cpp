@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "core/cli/commands.h"
+#include "core/errors.h"
 #include "core/experiment.h"
 #include "core/registry.h"
 #include "core/runner.h"
@@ -22,6 +23,25 @@ std::filesystem::path DefaultOutDir(const std::string& config_file) {
   name << std::filesystem::path(config_file).stem().string() << "-"
        << std::put_time(&tm, "%Y%m%d-%H%M%S");
   return std::filesystem::path("results") / name.str();
+}
+
+// --force empties the folder, so it is honoured only for what `run` wrote before (it always writes
+// manifest.json first): a mistyped --out must never wipe a folder of other files.
+void CheckForcedOutDir(const std::filesystem::path& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return;  // absent, or a file: the result folder refuses that itself
+  const bool empty = fs::is_empty(dir, ec);
+  if (ec) throw InputError(dir.string() + ": cannot be read: " + ec.message());
+  if (empty) return;
+  const bool is_result_folder = fs::is_regular_file(dir / "manifest.json", ec);
+  if (ec && ec != std::errc::no_such_file_or_directory) {
+    throw InputError(dir.string() + ": cannot be read: " + ec.message());
+  }
+  if (!is_result_folder) {
+    throw InputError(dir.string() + ": --force replaces only a result folder of `counterpoise run` (one with "
+                     "manifest.json), and this folder has none; choose another --out");
+  }
 }
 
 std::string EscapeCell(std::string text) {
@@ -96,6 +116,7 @@ void AddExperimentCommands(CLI::App& app, const std::string& command_line, std::
     RunOptions options;
     options.out_dir = o->out_dir.empty() ? DefaultOutDir(o->config_file) : std::filesystem::path(o->out_dir);
     options.force = o->force;
+    if (options.force) CheckForcedOutDir(options.out_dir);
     options.command_line = command_line;
     options.progress = true;
     std::cerr << "counterpoise: running " << o->config_file << " into " << options.out_dir.string() << "\n";

@@ -30,6 +30,7 @@ int Main(int argc, char** argv) {
   AddEstimatorCommands(app, &commands);
   AddModelCommands(app, &commands);
   AddPlotCommands(app, &commands);
+  AddSweepCommands(app, &commands);
 
   try {
     app.parse(argc, argv);

@@ -1,5 +1,7 @@
 // `counterpoise model`: a model loaded into the controller's robot model, printed as JSON — how a
 // user checks that a URDF loaded as intended, and how the model is compared with other libraries.
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -40,6 +42,12 @@ void AddModelCommands(CLI::App& app, std::vector<Command>* commands) {
       const double angle = std::strtod(value.c_str(), &end);
       if (value.empty() || *end != '\0' || !std::isfinite(angle)) {
         throw InputError("--q " + text + ": expected a finite angle in radians, found '" + value + "'");
+      }
+      const JointDescription& joint = robot.joints[robot.actuated[j]];
+      if (angle < joint.lower || angle > joint.upper) {
+        throw InputError("--q " + text + ": expected an angle within the URDF limits of '" + name + "' [" +
+                         detail::FormatDouble(joint.lower) + ", " + detail::FormatDouble(joint.upper) +
+                         "], found " + detail::FormatDouble(angle));
       }
       q[j] = angle;
     }

@@ -58,12 +58,24 @@ fs::path ScriptsDir() {
   return dir;
 }
 
+// What is at `path`; not_found when nothing is. An unreadable folder on the way is bad input with
+// its reason, not the std::filesystem exception the throwing overloads would raise.
+fs::file_type TypeOf(const fs::path& path) {
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (ec && status.type() != fs::file_type::not_found) {
+    throw InputError(path.string() + ": cannot be read: " + ec.message());
+  }
+  return status.type();
+}
+
 void CheckTrace(const fs::path& run_dir) {
   const fs::path trace = run_dir / "trace.csv";
-  if (!fs::exists(trace)) {
+  const fs::file_type type = TypeOf(trace);
+  if (type == fs::file_type::not_found) {
     throw InputError(run_dir.string() + ": no trace.csv; " + kExpectedFolder);
   }
-  if (!fs::is_regular_file(trace)) throw InputError(trace.string() + ": not a regular file");
+  if (type != fs::file_type::regular) throw InputError(trace.string() + ": not a regular file");
   std::ifstream in(trace);
   std::string header;
   if (!in || !std::getline(in, header)) {
@@ -81,7 +93,7 @@ void CheckTrace(const fs::path& run_dir) {
 
 nlohmann::json ReadManifest(const fs::path& run_dir) {
   const fs::path path = run_dir / "manifest.json";
-  if (!fs::is_regular_file(path)) {
+  if (TypeOf(path) != fs::file_type::regular) {
     throw InputError(run_dir.string() + ": no manifest.json; " + kExpectedFolder);
   }
   std::ifstream in(path);
@@ -119,7 +131,7 @@ T Scalar(const YAML::Node& node, const std::string& where, const char* expected)
 // What the plot script needs from the resolved config: title parts and the payload schedule.
 void AddConfig(const fs::path& run_dir, nlohmann::json* spec) {
   const fs::path path = run_dir / "config.resolved.yaml";
-  if (!fs::exists(path)) return;  // the plots then have no events marked
+  if (TypeOf(path) == fs::file_type::not_found) return;  // the plots then have no events marked
   YAML::Node loaded;
   try {
     loaded = YAML::LoadFile(path.string());
@@ -233,12 +245,20 @@ ChildResult RunChild(const std::vector<std::string>& args) {
 }
 
 int PlotRun(const fs::path& run_dir, double dpi) {
-  if (!fs::exists(run_dir)) throw InputError(run_dir.string() + ": no such folder; " + kExpectedFolder);
-  if (!fs::is_directory(run_dir)) throw InputError(run_dir.string() + ": not a folder; " + kExpectedFolder);
+  const fs::file_type type = TypeOf(run_dir);
+  if (type == fs::file_type::not_found) throw InputError(run_dir.string() + ": no such folder; " + kExpectedFolder);
+  if (type != fs::file_type::directory) throw InputError(run_dir.string() + ": not a folder; " + kExpectedFolder);
   CheckTrace(run_dir);
   const nlohmann::json manifest = ReadManifest(run_dir);
   nlohmann::json spec = nlohmann::json::object();
-  AddConfig(run_dir, &spec);
+  try {
+    AddConfig(run_dir, &spec);
+  } catch (const YAML::Exception& e) {
+    // yaml-cpp throws when a key is looked up below a scalar, e.g. `plant: 3`.
+    throw InputError((run_dir / "config.resolved.yaml").string() +
+                     ": expected the resolved config that `counterpoise run` writes, found another structure (" +
+                     e.what() + ")");
+  }
   spec["title"] = Title(run_dir, manifest, spec);
 
   const fs::path script = ScriptsDir() / kScriptName;
@@ -247,6 +267,12 @@ int PlotRun(const fs::path& run_dir, double dpi) {
   // -E: PYTHON* variables meant for another interpreter must not reach this one.
   const ChildResult child = RunChild(
       {kPython, "-E", script.string(), "--spec", spec.dump(), "--dpi", dpi_text.str(), "--", run_dir.string()});
+  if (WIFEXITED(child.status) && WEXITSTATUS(child.status) == kExitBadInput) {
+    // The script read the folder's files and found them unplottable (scripts/plot_run.py).
+    std::string err = child.err;
+    while (!err.empty() && err.back() == '\n') err.pop_back();
+    throw InputError(err.empty() ? run_dir.string() + ": the plot script refused its files" : err);
+  }
   if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0) {
     std::string how = WIFEXITED(child.status) ? "exit code " + std::to_string(WEXITSTATUS(child.status))
                                               : "killed by signal " + std::to_string(WTERMSIG(child.status));

@@ -26,6 +26,7 @@ struct CvodeSolver::Impl {
   void* memory = nullptr;
   double t = 0.0;
   std::string error;
+  int flag = 0;
   std::vector<double> scratch;
 
   static int EvalRhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
@@ -73,8 +74,19 @@ CvodeSolver::CvodeSolver(int size, double t0, const double* y0, Rhs rhs, const O
   m.Check(CVodeSetErrHandlerFn(m.memory, &Impl::ErrorHandler, &m), "CVodeSetErrHandlerFn");
   m.Check(CVodeInit(m.memory, &Impl::EvalRhs, t0, m.y), "CVodeInit");
   m.Check(CVodeSetUserData(m.memory, &m), "CVodeSetUserData");
-  m.Check(CVodeSStolerances(m.memory, options.relative_tolerance, options.absolute_tolerance),
-          "CVodeSStolerances");
+  if (options.absolute_tolerances.empty()) {
+    m.Check(CVodeSStolerances(m.memory, options.relative_tolerance, options.absolute_tolerance),
+            "CVodeSStolerances");
+  } else {
+    if (static_cast<int>(options.absolute_tolerances.size()) != size) {
+      throw std::invalid_argument("CvodeSolver: absolute_tolerances must have one entry per component");
+    }
+    N_Vector atol = N_VNew_Serial(size, m.context);
+    std::copy(options.absolute_tolerances.begin(), options.absolute_tolerances.end(), N_VGetArrayPointer(atol));
+    const int flag = CVodeSVtolerances(m.memory, options.relative_tolerance, atol);
+    N_VDestroy(atol);  // CVODE keeps its own copy
+    m.Check(flag, "CVodeSVtolerances");
+  }
   m.matrix = SUNDenseMatrix(size, size, m.context);
   m.linear_solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
   if (m.matrix == nullptr || m.linear_solver == nullptr) {
@@ -102,6 +114,7 @@ bool CvodeSolver::StepTo(double t_out, double* y) {
   CVodeSetStopTime(m.memory, t_out);
   realtype t_reached = m.t;
   const int flag = CVode(m.memory, t_out, m.y, &t_reached, CV_NORMAL);
+  m.flag = flag;
   m.t = t_reached;
   const double* data = N_VGetArrayPointer(m.y);
   std::copy(data, data + m.size, y);
@@ -127,7 +140,37 @@ long CvodeSolver::steps() const {
   return n;
 }
 
+long CvodeSolver::rhs_evaluations() const {
+  long rhs = 0, jacobian_rhs = 0;
+  CVodeGetNumRhsEvals(impl_->memory, &rhs);
+  CVodeGetNumLinRhsEvals(impl_->memory, &jacobian_rhs);
+  return rhs + jacobian_rhs;
+}
+
+long CvodeSolver::jacobian_evaluations() const {
+  long n = 0;
+  CVodeGetNumJacEvals(impl_->memory, &n);
+  return n;
+}
+
+std::string CvodeSolver::Statistics() const {
+  long steps = 0, rhs = 0, setups = 0, error_fails = 0, newton = 0, newton_fails = 0, jac = 0, jac_rhs = 0;
+  int q_last = 0, q_current = 0;
+  double h0 = 0, h_last = 0, h_current = 0, t_current = 0;
+  CVodeGetIntegratorStats(impl_->memory, &steps, &rhs, &setups, &error_fails, &q_last, &q_current, &h0, &h_last,
+                          &h_current, &t_current);
+  CVodeGetNonlinSolvStats(impl_->memory, &newton, &newton_fails);
+  CVodeGetNumJacEvals(impl_->memory, &jac);
+  CVodeGetNumLinRhsEvals(impl_->memory, &jac_rhs);
+  return "steps " + std::to_string(steps) + ", rhs " + std::to_string(rhs) + ", linear setups " +
+         std::to_string(setups) + ", error test failures " + std::to_string(error_fails) + ", newton iterations " +
+         std::to_string(newton) + ", newton failures " + std::to_string(newton_fails) + ", jacobians " +
+         std::to_string(jac) + " (" + std::to_string(jac_rhs) + " rhs)";
+}
+
 const std::string& CvodeSolver::error() const { return impl_->error; }
+
+bool CvodeSolver::ran_out_of_steps() const { return impl_->flag == CV_TOO_MUCH_WORK; }
 
 std::string CvodeSolver::SundialsVersion() {
   char version[32] = {};

@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #define COUNTERPOISE_CVODE_API __attribute__((visibility("default")))
 
@@ -24,6 +25,8 @@ class COUNTERPOISE_CVODE_API CvodeSolver {
   struct Options {
     double relative_tolerance = 1e-4;
     double absolute_tolerance = 1e-6;
+    /// Per component; when not empty it replaces absolute_tolerance and has `size` entries.
+    std::vector<double> absolute_tolerances;
     double max_step = 0.0;  ///< 0: no limit
     long max_steps = 500;   ///< internal steps allowed per StepTo call
     int max_order = 5;
@@ -44,7 +47,14 @@ class COUNTERPOISE_CVODE_API CvodeSolver {
 
   double time() const;
   long steps() const;
+  /// Right-hand-side evaluations, those of finite-difference Jacobians included.
+  long rhs_evaluations() const;
+  long jacobian_evaluations() const;
+  /// CVODE's counters (steps, evaluations, setups, failures) as one line, for diagnosis.
+  std::string Statistics() const;
   const std::string& error() const;
+  /// Whether the last failure was max_steps running out (rather than a convergence failure).
+  bool ran_out_of_steps() const;
 
   /// The SUNDIALS version this library was built with.
   static std::string SundialsVersion();

@@ -15,6 +15,7 @@
 #include "core/wrist_kinematics.h"
 #include "core/zmp.h"
 #include "plants/humanoid/stiction_contact.h"
+#include "plants/humanoid/time_stepper.h"
 
 namespace counterpoise {
 namespace {
@@ -122,10 +123,11 @@ StictionContactConfig HardFloor() {
 
 struct HumanoidConfig {
   std::string model = "mahru";
-  std::string integrator = "cpodes";
+  std::string integrator = "cvode_bdf";
   std::string command_interpolation = "first_order_hold";
   double accuracy = 1e-4;
   double max_step = 0.0;
+  int max_steps = 0;
   double sphere_radius = 0.01;
   StictionContactConfig contact = HardFloor();
   std::vector<ServoGains> servos;
@@ -138,12 +140,16 @@ struct HumanoidConfig {
   void Visit(A& a) {
     a("model", model, Doc("a built-in model name (mahru, jvrc1) or a .urdf/.yaml path").NameOrPath());
     a("integrator", integrator,
-      Doc("time integrator").OneOf({"rk_merson", "rk3", "semi_explicit_euler2", "cpodes"}));
+      Doc("time integrator: SUNDIALS CVODE (BDF, Newton, dense) or one of Simbody's (docs/integrators.md)")
+          .OneOf(TimeStepperNames()));
     a("command_interpolation", command_interpolation,
       Doc("how servo targets follow the commands: ramp over one control period (applied one tick "
           "late, continuous in time) or step at once").OneOf({"first_order_hold", "zero_order_hold"}));
     a("accuracy", accuracy, Doc("integrator accuracy (relative tolerance)").Greater(0).Max(0.1));
     a("max_step", max_step, Doc("largest integrator step; 0: no limit [s]").Min(0));
+    a("max_steps", max_steps,
+      Doc("most internal integrator steps to reach the next control tick or event; beyond it the "
+          "run ends as integrator_failed; 0: the integrator's default").Min(0));
     a("sphere_radius", sphere_radius, Doc("radius of the contact spheres at the sole points [m]").Greater(0));
     a("contact", contact, Doc("sole contact with stiction (docs/contact.md)"));
     a("servos", servos, Doc("servo gains that take precedence over the model's, by joint-name pattern"));
@@ -290,10 +296,14 @@ struct PayloadBody {
   std::string name;
   double mass = 0;
   Vec3 station{0};  // in the basket link's frame
+  // A Free mobilizer on the basket link, so that an object in the basket is part of the tree
+  // rather than a constraint: locked, it rides rigidly in the basket; unlocked and excluded from
+  // gravity, nothing acts on it and it floats off without acting on the robot (a free child
+  // passes no force to its parent), which is how an object out of the basket is modelled.
   SimTK::MobilizedBody body;
-  SimTK::Constraint::Weld park, basket;
-  Transform park_pose;
   std::vector<PayloadTimeline> timeline;
+
+  bool Held(const SimTK::State& state) const { return body.isLocked(state); }
 
   // Fraction of the weight a placing (or lifting) hand carries at t: 1 → 0 while loading,
   // 0 → 1 while unloading, 0 otherwise.
@@ -316,7 +326,7 @@ class SupportForce : public SimTK::Force::Custom::Implementation {
                  SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
     for (const auto& p : *payloads_) {
       const double support = p.Support(state.getTime());
-      if (support <= 0 || p.basket.isDisabled(state)) continue;
+      if (support <= 0 || !p.Held(state)) continue;
       p.body.applyBodyForce(state, SimTK::SpatialVec(Vec3(0), Vec3(0, 0, support * p.mass * gravity_)),
                             body_forces);
     }
@@ -352,7 +362,7 @@ class HumanoidSimulation final : public PlantSimulation {
  public:
   HumanoidSimulation(const HumanoidPlant& plant, const RandomStreams& random);
 
-  double time() const override { return integrator_->getTime(); }
+  double time() const override { return stepper_->time(); }
   PlantStatus AdvanceTo(double t) override;
   SensorSnapshot Sense() override;
   void Command(const JointCommand& command) override;
@@ -364,7 +374,7 @@ class HumanoidSimulation final : public PlantSimulation {
   std::optional<PlantStatus> CheckFall(const SimTK::State& state);
 
   const HumanoidPlant& plant_;
-  std::unique_ptr<SimTK::Integrator> integrator_;
+  std::unique_ptr<TimeStepper> stepper_;
   struct Switch {
     double time;
     std::size_t payload;
@@ -393,7 +403,7 @@ class HumanoidPlant final : public Plant {
     const RobotDescription& robot = model_.robot;
     const ModelDescription& desc = model_.description;
     system_.setUseUniformBackground(true);
-    SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, kGravity);
+    gravity_ = SimTK::Force::Gravity(forces_, matter_, -SimTK::ZAxis, kGravity);
 
     // Sensors by distal link.
     std::map<int, Transform> sensor_mounts;
@@ -467,7 +477,7 @@ class HumanoidPlant final : public Plant {
     }
     contact_ = std::make_unique<StictionContact>(system_, spheres, config.contact);
 
-    // Payload bodies, parked far away until an event puts them in the basket.
+    // Payload bodies, out of the basket (floating, weightless) until an event puts them in.
     const int basket_link = robot.FindLink(desc.payload_hand.link);
     basket_body_ = link_body_[basket_link];
     basket_point_ = ToSimTK(desc.payload_hand.basket);
@@ -483,11 +493,8 @@ class HumanoidPlant final : public Plant {
         p.station = basket_point_ + ToSimTK(e.position);
         const double r = 0.04;  // a small solid ball: its own inertia hardly matters
         SimTK::Body::Rigid body(SimTK::MassProperties(e.mass, Vec3(0), e.mass * SimTK::UnitInertia::sphere(r)));
-        p.body = SimTK::MobilizedBody::Free(matter_.Ground(), Transform(), body, Transform());
-        p.park_pose = Transform(Vec3(100.0 + 2.0 * static_cast<double>(payloads_.size()), 0, 1));
-        p.park = SimTK::Constraint::Weld(matter_.Ground(), p.park_pose, p.body, Transform());
-        p.basket = SimTK::Constraint::Weld(basket_body_, Transform(p.station), p.body, Transform());
-        p.basket.setDisabledByDefault(true);
+        p.body = SimTK::MobilizedBody::Free(basket_body_, Transform(p.station), body, Transform());
+        gravity_.setDefaultBodyIsExcluded(p.body.getMobilizedBodyIndex(), true);
         payloads_.push_back(p);
         it = payloads_.end() - 1;
       }
@@ -505,7 +512,6 @@ class HumanoidPlant final : public Plant {
     // every sphere just touch it.
     link_body_[robot.root_link].setQToFitTransform(state, ToSimTK(CalcStandingRootPose(model_, initial_q_)));
     for (int i = 0; i < n; ++i) actuated_mobilizers_[i].setOneQ(state, 0, initial_q_[i]);
-    for (auto& p : payloads_) p.body.setQToFitTransform(state, p.park_pose);
     SimTK::Vector cmd(CommandLayout{n}.size(), 0.0);
     for (int i = 0; i < n; ++i) cmd[CommandLayout{n}.q_from() + i] = cmd[CommandLayout{n}.q_to() + i] = initial_q_[i];
     system_.realize(state, SimTK::Stage::Model);
@@ -535,7 +541,8 @@ class HumanoidPlant final : public Plant {
             "true_zmp_y",          "true_pelvis_x",       "true_pelvis_y",     "true_pelvis_z",
             "true_payload_mass",   "true_payload_com_x",  "true_payload_com_y", "true_payload_com_z",
             "true_basket_x",       "true_basket_y",       "true_foot_left_x",  "true_foot_left_y",
-            "true_foot_right_x",   "true_foot_right_y",   "ankle_fz_sum",      "true_contact_points", "integrator_steps"};
+            "true_foot_right_x",   "true_foot_right_y",   "ankle_fz_sum",      "true_contact_points", "integrator_steps",
+            "integrator_rhs_evaluations", "integrator_recoveries"};
   }
 
   std::unique_ptr<PlantSimulation> Start(const RandomStreams& random) const override {
@@ -561,6 +568,7 @@ class HumanoidPlant final : public Plant {
   int payload_sensor() const { return payload_sensor_; }
   int imu_link() const { return imu_link_; }
   const SimTK::Measure_<SimTK::Vector>::Variable& command() const { return command_; }
+  const SimTK::Force::Gravity& gravity() const { return gravity_; }
 
  private:
   SimTK::Body::Rigid MakeBody(int link) const {
@@ -615,6 +623,7 @@ class HumanoidPlant final : public Plant {
   SimTK::MultibodySystem system_;
   SimTK::SimbodyMatterSubsystem matter_;
   SimTK::GeneralForceSubsystem forces_;
+  SimTK::Force::Gravity gravity_;
   std::unique_ptr<StictionContact> contact_;
   std::vector<SimTK::MobilizedBody> link_body_;
   std::vector<SimTK::MobilizedBody> actuated_mobilizers_;
@@ -632,16 +641,21 @@ class HumanoidPlant final : public Plant {
 
 // --- The run -------------------------------------------------------------------------------------
 
-std::unique_ptr<SimTK::Integrator> MakeIntegrator(const std::string& name, const SimTK::System& system) {
-  if (name == "rk3") return std::make_unique<SimTK::RungeKutta3Integrator>(system);
-  if (name == "semi_explicit_euler2") return std::make_unique<SimTK::SemiExplicitEuler2Integrator>(system);
-  if (name == "cpodes") return std::make_unique<SimTK::CPodesIntegrator>(system);
-  return std::make_unique<SimTK::RungeKuttaMersonIntegrator>(system);
+TimeStepperOptions StepperOptions(const HumanoidPlant& plant) {
+  const HumanoidConfig& c = plant.config();
+  TimeStepperOptions o;
+  // A payload is either locked in the basket or free and weightless: never a force on the robot.
+  for (const auto& p : plant.payloads()) o.decoupled_bodies.push_back(p.body.getMobilizedBodyIndex());
+  o.integrator = c.integrator;
+  o.accuracy = c.accuracy;
+  o.max_step = c.max_step;
+  o.max_steps = c.max_steps;
+  return o;
 }
 
 HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomStreams& random)
     : plant_(plant),
-      integrator_(MakeIntegrator(plant.config().integrator, plant.system())),
+      stepper_(MakeTimeStepper(plant.system(), plant.system().getDefaultState(), StepperOptions(plant))),
       encoder_noise_(plant.config().noise.encoder, random.Stream("encoder")),
       velocity_noise_(plant.config().noise.encoder_velocity, random.Stream("encoder_velocity")),
       gyro_noise_(plant.config().noise.gyro, random.Stream("imu.gyro")),
@@ -657,13 +671,7 @@ HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomS
   }
   std::stable_sort(switches_.begin(), switches_.end(), [](const Switch& a, const Switch& b) { return a.time < b.time; });
 
-  const auto& c = plant.config();
-  integrator_->setAccuracy(c.accuracy);
-  if (c.max_step > 0) integrator_->setMaximumStepSize(c.max_step);
-  integrator_->setReturnEveryInternalStep(false);
-  SimTK::State state = plant.system().getDefaultState();
-  integrator_->initialize(state);
-  const SimTK::State& s = integrator_->getState();
+  const SimTK::State& s = stepper_->state();
   plant.system().realize(s, SimTK::Stage::Position);
   initial_pelvis_z_ = plant.pelvis().getBodyOriginLocation(s)[2];
   for (std::size_t f = 0; f < plant.feet().size() && f < 2; ++f) {
@@ -674,26 +682,20 @@ HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomS
 
 void HumanoidSimulation::ApplySwitch(std::size_t index, bool load) {
   const PayloadBody& p = plant_.payloads()[index];
-  SimTK::State& state = integrator_->updAdvancedState();
-  plant_.system().realize(state, SimTK::Stage::Velocity);
+  SimTK::State& state = stepper_->UpdState();
+  plant_.system().realize(state, SimTK::Stage::Model);
   if (load) {
-    // Into the basket: take the basket point's pose and velocity, then weld it there.
-    const Transform X_GB = plant_.basket_body().getBodyTransform(state);
-    const SimTK::SpatialVec V_GB = plant_.basket_body().getBodyVelocity(state);
-    const Vec3 r = X_GB.R() * p.station;
-    p.body.setQToFitTransform(state, Transform(X_GB.R(), X_GB.p() + r));
-    p.body.setUToFitVelocity(state, SimTK::SpatialVec(V_GB[0], V_GB[1] + V_GB[0] % r));
-    p.park.disable(state);
-    p.basket.enable(state);
+    // Into the basket: at its place there, moving with it (locking zeroes the relative speed).
+    p.body.setQToFitTransform(state, Transform());
+    p.body.lock(state, SimTK::Motion::Position);
   } else {
-    p.basket.disable(state);
-    p.park.enable(state);
-    p.body.setQToFitTransform(state, p.park_pose);
-    p.body.setUToFitVelocity(state, SimTK::SpatialVec(Vec3(0), Vec3(0)));
+    // Out of it: unlocked it keeps the basket's velocity of this instant and floats off.
+    p.body.unlock(state);
   }
+  plant_.gravity().setBodyIsExcluded(state, p.body.getMobilizedBodyIndex(), !load);
   plant_.system().realize(state, SimTK::Stage::Instance);
   plant_.system().project(state, plant_.config().accuracy / 10);
-  integrator_->reinitialize(SimTK::Stage::Instance, false);
+  stepper_->Restart(SimTK::Stage::Instance);
 }
 
 PlantStatus HumanoidSimulation::AdvanceTo(double t) {
@@ -701,17 +703,18 @@ PlantStatus HumanoidSimulation::AdvanceTo(double t) {
     while (true) {
       const bool switch_due = next_switch_ < switches_.size() && switches_[next_switch_].time <= t;
       const double target = switch_due ? switches_[next_switch_].time : t;
-      // After a reinitialize the next stepTo may return without advancing: loop to the target.
-      while (integrator_->getTime() < target) integrator_->stepTo(target);
+      stepper_->StepTo(target);
       if (!switch_due) break;
       ApplySwitch(switches_[next_switch_].payload, switches_[next_switch_].load);
       ++next_switch_;
     }
+  } catch (const IntegratorFailure& e) {
+    return {Outcome::kIntegratorFailed, e.time(), plant_.config().integrator + " failed " + e.what()};
   } catch (const std::exception& e) {
-    return {Outcome::kIntegratorFailed, integrator_->getTime(), e.what()};
+    return {Outcome::kIntegratorFailed, stepper_->time(), plant_.config().integrator + " failed: " + e.what()};
   }
-  if (auto fall = CheckFall(integrator_->getState())) return *fall;
-  return {Outcome::kCompleted, integrator_->getTime(), {}};
+  if (auto fall = CheckFall(stepper_->state())) return *fall;
+  return {Outcome::kCompleted, stepper_->time(), {}};
 }
 
 std::optional<PlantStatus> HumanoidSimulation::CheckFall(const SimTK::State& state) {
@@ -751,7 +754,7 @@ std::optional<PlantStatus> HumanoidSimulation::CheckFall(const SimTK::State& sta
 }
 
 SensorSnapshot HumanoidSimulation::Sense() {
-  const SimTK::State& state = integrator_->getState();
+  const SimTK::State& state = stepper_->state();
   const auto& system = plant_.system();
   system.realize(state, SimTK::Stage::Acceleration);
   plant_.matter().calcMobilizerReactionForces(state, reactions_);
@@ -833,7 +836,7 @@ SensorSnapshot HumanoidSimulation::Sense() {
 void HumanoidSimulation::Command(const JointCommand& command) {
   const int n = static_cast<int>(plant_.actuated().size());
   const CommandLayout at{n};
-  const double t = integrator_->getTime();
+  const double t = stepper_->time();
   bool changed = false;
   for (int i = 0; i < n; ++i) {
     const double qd = command.qd.size() == n ? command.qd[i] : 0.0;
@@ -859,19 +862,19 @@ void HumanoidSimulation::Command(const JointCommand& command) {
   command_[at.t_start()] = t;
   command_[at.ramp()] = ramp;
   last_command_time_ = t;
-  SimTK::State& state = integrator_->updAdvancedState();
+  SimTK::State& state = stepper_->UpdState();
   plant_.command().setValue(state, command_);
   // A step in the servo targets is a discontinuity: the integrator must not reuse derivatives
   // from before it. A ramp is continuous and needs no restart.
-  if (!hold) integrator_->reinitialize(SimTK::Stage::Dynamics, false);
+  if (!hold) stepper_->Restart(SimTK::Stage::Dynamics);
 }
 
 GroundTruth HumanoidSimulation::Truth() {
-  const SimTK::State& state = integrator_->getState();
+  const SimTK::State& state = stepper_->state();
   plant_.system().realize(state, SimTK::Stage::Dynamics);
   GroundTruth truth;
-  // Whole-body CoM over the robot's own bodies and the payloads actually held (a parked payload
-  // is a body of the system too, far away).
+  // Whole-body CoM over the robot's own bodies and the payloads actually held (a payload out of
+  // the basket is a body of the system too, floating weightless).
   double mass = 0;
   Vec3 moment(0);
   for (const auto& body : plant_.link_bodies()) {
@@ -884,7 +887,7 @@ GroundTruth HumanoidSimulation::Truth() {
   double payload_mass = 0;
   Vec3 payload_moment(0);
   for (const auto& p : plant_.payloads()) {
-    if (p.basket.isDisabled(state)) continue;
+    if (!p.Held(state)) continue;
     const double carried = p.mass * (1.0 - p.Support(state.getTime()));
     payload_mass += carried;
     payload_moment += carried * p.body.getBodyOriginLocation(state);
@@ -910,7 +913,7 @@ GroundTruth HumanoidSimulation::Truth() {
 
 void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
   const GroundTruth truth = Truth();
-  const SimTK::State& state = integrator_->getState();
+  const SimTK::State& state = stepper_->state();
   const Vec3 basket = plant_.basket_body().findStationLocationInGround(state, plant_.basket_point());
   Eigen::Vector2d feet[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   for (std::size_t f = 0; f < plant_.feet().size() && f < 2; ++f) {
@@ -930,7 +933,9 @@ void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
                            truth.payload_mass, truth.payload_com.x(), truth.payload_com.y(),
                            truth.payload_com.z(), basket[0], basket[1], feet[0].x(), feet[0].y(),
                            feet[1].x(), feet[1].y(), fz, static_cast<double>(touching),
-                           static_cast<double>(integrator_->getNumStepsTaken())});
+                           static_cast<double>(stepper_->steps()),
+                           static_cast<double>(stepper_->rhs_evaluations()),
+                           static_cast<double>(stepper_->recoveries())});
 }
 
 COUNTERPOISE_REGISTER_PLANT(HumanoidPlant, "simbody_humanoid",

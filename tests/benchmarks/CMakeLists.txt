@@ -1,5 +1,7 @@
 # Speed targets live here, never in timed unit tests. Built by default; run them by hand:
 #   build/release/bin/control_tick_benchmark
+# Sweep throughput, --jobs 2 against --jobs 1 (a script: it runs the command line):
+#   tests/benchmarks/sweep_benchmark.sh build/release
 function(counterpoise_benchmark name)
   add_executable(${name} ${name}.cpp)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)

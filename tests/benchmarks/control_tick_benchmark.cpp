@@ -1,11 +1,116 @@
-// One full control tick of the example experiment: plant advance to the next tick, sensor
-// sampling, estimator update, controller update, command. Median of repetitions is the figure.
+// One control tick, median of repetitions.
+//
+// BM_HumanoidControlTick: the tick of issue 5 on the default model — robot model update, estimator
+// update, CoM–ZMP law and resolver — over sensor snapshots recorded from the plant under the
+// Fig. 6 controller while it holds a 1 kg object (loaded from 0.1 s to 0.2 s) (the virtual link of eq. 8–9 present), replayed
+// in a loop with time running on. The plant is not in the loop. Target: median ≤ 50 µs with
+// static_wrench and MECoM, no heap allocation inside the tick: the counter allocs_per_tick counts
+// every malloc (allocation_counter.h); 2 of them are the two vectors of the JointCommand that
+// BalanceController::Update returns by value.
+// BM_CeresInertialPerTick: ceres_inertial's update alone over the same snapshots, at its own solve
+// rate (100 Hz by default, so one tick in ten solves): its mean cost per tick.
+// BM_PendulumControlTick: the example experiment's whole tick, plant included.
 #include <benchmark/benchmark.h>
 
+#include <map>
+#include <memory>
+#include <string>
+
+#include "../support/allocation_counter.h"
 #include "core/runner.h"
 
 namespace counterpoise {
 namespace {
+
+using testing::AllocationCounter;
+
+struct Recorded {
+  Components c;
+  std::unique_ptr<ComponentState> estimator_state, controller_state;
+  std::vector<SensorSnapshot> snapshots;
+  double t = 0.0;
+};
+
+// Runs the plant with the controller in the loop and keeps the last `keep` snapshots; the states
+// carry on from the end of the recording.
+Recorded Record(const std::string& resolver, const std::string& estimator, int ticks = 600, int keep = 300) {
+  Recorded r;
+  const ExperimentConfig config = LoadExperiment(
+      std::string(COUNTERPOISE_SOURCE_DIR) + "/experiments/paper/fig6_control_augmentation.yaml",
+      {"controller.com_zmp.resolver=" + resolver, "estimator.type=" + estimator,
+       "controller.com_zmp.start_time=0.05", "controller.com_zmp.reference_window=0.05",
+       "plant.simbody_humanoid.payloads=[{time: 0.1, duration: 0.1, name: box, mass: 1.0, action: load, position: [0, 0, 0]}]"});
+  r.c = BuildComponents(config);
+  auto sim = r.c.plant->Start(RandomStreams(config.seed));
+  sim->AdvanceTo(0.0);
+  SensorSnapshot s = sim->Sense();
+  r.estimator_state = r.c.estimator->AllocateState();
+  r.controller_state = r.c.controller->AllocateState(s);
+  const double dt = 1.0 / config.control_rate;
+  for (int k = 0; k <= ticks; ++k) {
+    if (k > 0) {
+      if (!sim->AdvanceTo(k * dt).ok()) throw std::runtime_error("the plant failed while recording");
+      s = sim->Sense();
+    }
+    const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
+    sim->Command(r.c.controller->Update({s, e, nullptr}, *r.controller_state));
+    if (k > ticks - keep) r.snapshots.push_back(s);
+    r.t = s.t;
+  }
+  return r;
+}
+
+// One recording per configuration, shared by the benchmark's runs and repetitions (recording
+// takes the plant most of a second).
+Recorded& Recording(const std::string& resolver, const std::string& estimator) {
+  static std::map<std::string, std::unique_ptr<Recorded>> recordings;
+  auto& r = recordings[resolver + "/" + estimator];
+  if (!r) r = std::make_unique<Recorded>(Record(resolver, estimator));
+  return *r;
+}
+
+// Next recorded snapshot, its time moved on by one tick (in place: no copy inside the loop).
+SensorSnapshot& Next(Recorded& r, std::size_t* k) {
+  SensorSnapshot& s = r.snapshots[*k];
+  *k = (*k + 1) % r.snapshots.size();
+  r.t += 1e-3;
+  s.t = r.t;
+  for (auto& w : s.wrists) w.t = r.t;
+  return s;
+}
+
+void BM_HumanoidControlTick(benchmark::State& bench, const std::string& resolver, const std::string& estimator) {
+  Recorded& r = Recording(resolver, estimator);
+  std::size_t k = 0;
+  AllocationCounter counter;
+  for (auto _ : bench) {
+    const SensorSnapshot& s = Next(r, &k);
+    const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
+    const JointCommand cmd = r.c.controller->Update({s, e, nullptr}, *r.controller_state);
+    benchmark::DoNotOptimize(cmd.q.data());
+  }
+  counter.Stop();
+  bench.counters["allocs_per_tick"] =
+      static_cast<double>(counter.count()) / static_cast<double>(std::max<benchmark::IterationCount>(1, bench.iterations()));
+}
+BENCHMARK_CAPTURE(BM_HumanoidControlTick, mecom_static_wrench, std::string("mecom"), std::string("static_wrench"))
+    ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK_CAPTURE(BM_HumanoidControlTick, whole_body_static_wrench, std::string("whole_body"), std::string("static_wrench"))
+    ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
+void BM_CeresInertialPerTick(benchmark::State& bench) {
+  Recorded& r = Recording("mecom", "ceres_inertial");
+  std::size_t k = 0;
+  AllocationCounter counter;
+  for (auto _ : bench) {
+    const SensorSnapshot& s = Next(r, &k);
+    benchmark::DoNotOptimize(r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state));
+  }
+  counter.Stop();
+  bench.counters["allocs_per_tick"] =
+      static_cast<double>(counter.count()) / static_cast<double>(std::max<benchmark::IterationCount>(1, bench.iterations()));
+}
+BENCHMARK(BM_CeresInertialPerTick)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
 void BM_PendulumControlTick(benchmark::State& bench) {
   const ExperimentConfig config =

@@ -2,6 +2,8 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
+#include <filesystem>
 
 #include "core/runner.h"
 
@@ -32,6 +34,43 @@ void BM_HumanoidStanding20s(benchmark::State& bench) {
   }
 }
 BENCHMARK(BM_HumanoidStanding20s)->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
+
+// The Fig. 6 experiment as `counterpoise run` runs it (estimator, controller, trace files), per
+// integrator at the default accuracy 1e-4. Counters: simulated seconds per second of wall time
+// and of this process's CPU time (one core: the run is single-threaded).
+void BM_Fig6RealTimeFactor(benchmark::State& bench, const std::string& integrator, double duration) {
+  const ExperimentConfig config =
+      LoadExperiment(std::string(COUNTERPOISE_SOURCE_DIR) + "/experiments/paper/fig6_control_augmentation.yaml",
+                     {"plant.simbody_humanoid.integrator=" + integrator, "duration=" + std::to_string(duration)});
+  const auto out = std::filesystem::temp_directory_path() / ("counterpoise_bench_fig6_" + integrator);
+  for (auto _ : bench) {
+    timespec cpu0{}, cpu1{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu0);
+    const auto start = std::chrono::steady_clock::now();
+    const RunSummary summary = RunExperiment(config, {out, true, "", false});
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &cpu1);
+    if (summary.outcome != Outcome::kCompleted) bench.SkipWithError(summary.message.c_str());
+    const double cpu = (cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * (cpu1.tv_nsec - cpu0.tv_nsec);
+    bench.counters["real_time_factor_wall"] = duration / wall;
+    bench.counters["real_time_factor_cpu"] = duration / cpu;
+  }
+  std::filesystem::remove_all(out);
+}
+// The whole experiment with the default integrator.
+BENCHMARK_CAPTURE(BM_Fig6RealTimeFactor, cvode_bdf_32s, std::string("cvode_bdf"), 32.0)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
+// Every integrator on the first 10 s (three loads), as in the work-precision study.
+BENCHMARK_CAPTURE(BM_Fig6RealTimeFactor, cvode_bdf_10s, std::string("cvode_bdf"), 10.0)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
+BENCHMARK_CAPTURE(BM_Fig6RealTimeFactor, cpodes_10s, std::string("cpodes"), 10.0)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
+BENCHMARK_CAPTURE(BM_Fig6RealTimeFactor, rk_merson_10s, std::string("rk_merson"), 10.0)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(1);
+BENCHMARK_CAPTURE(BM_Fig6RealTimeFactor, rk3_10s, std::string("rk3"), 10.0)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(1);
+BENCHMARK_CAPTURE(BM_Fig6RealTimeFactor, semi_explicit_euler2_10s, std::string("semi_explicit_euler2"), 10.0)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(1);
 
 // One control tick without the plant: estimator update, robot model update, CoM–ZMP law and the
 // resolver, on a fixed sensor snapshot taken from the plant after the controller has started.

@@ -76,7 +76,7 @@ TEST(EstimatorLog, RefusesBadInputNamingRowAndColumn) {
 
   testing::WriteText(dir / "in.csv", "t,fx,fy,fz,tx,ty,tz,gx,gy,gz\n0.2,1,2,3,4,5,6,7,8\n");
   EXPECT_THAT(ThrownBy(path, false), ContainsRegex("in.csv:2: expected 10 cells as in the header, found 9"));
-  EXPECT_THAT(ThrownBy((dir / "absent.csv").string(), false), HasSubstr("absent.csv: cannot be read"));
+  EXPECT_THAT(ThrownBy((dir / "absent.csv").string(), false), HasSubstr("absent.csv: no such file"));
 }
 
 TEST(EstimatorLog, SkipsAndCountsDropouts) {

@@ -1,0 +1,33 @@
+description: >
+  The ablation study (docs/ablation.md): estimator x resolver x controller x payload mass x
+  scenario, three seeds. Every arm of one seed sees the same sensor noise (each sensor draws from
+  its own named random stream). 252 runs of 10 s simulated: a cluster job (docs/sweeps.md);
+  ablation_quick.yaml is the subset that docs/ablation.md shows.
+base: standing.yaml
+time_limit: 1800
+grid:
+  estimator.type: [none, static_wrench, ceres_inertial, oracle]
+  controller.com_zmp.resolver: [mecom, whole_body]
+  plant.simbody_humanoid.payloads[0].mass: [0.5, 1.0, 2.0, 3.0, 4.0, 6.0]
+variants:
+  controller:
+    augmented: {controller.type: com_zmp, controller.com_zmp.augmentation: true}
+    no_augmentation: {controller.type: com_zmp, controller.com_zmp.augmentation: false}
+    # The "previous approach" of the paper: the measured ZMP deviation slowly shifts the CoM reference.
+    reference_shift: {controller.type: com_zmp, controller.com_zmp.augmentation: false, controller.com_zmp.reference: shift}
+    hold_posture: {controller.type: hold_posture}
+  scenario:
+    standing: {}
+    # The basket arm swings (shoulder and elbow) from t = 1 s on, through the load and the unload.
+    # Only hold_posture can script an arm: com_zmp holds its arms' joints or their hands in space.
+    moving_arm:
+      controller.hold_posture.sinusoids:
+        - {joint: r_shoulder_pitch, amplitude: 0.15, frequency: 0.4, start: 1.0}
+        - {joint: r_elbow, amplitude: 0.15, frequency: 0.3, start: 1.0}
+seeds: 3
+exclude:
+  # Without augmentation the estimate changes nothing: one estimator (none) stands for all.
+  - {controller: [no_augmentation, reference_shift, hold_posture], estimator.type: [static_wrench, ceres_inertial, oracle]}
+  # hold_posture has no resolver.
+  - {controller: hold_posture, controller.com_zmp.resolver: whole_body}
+  - {controller: [augmented, no_augmentation, reference_shift], scenario: moving_arm}

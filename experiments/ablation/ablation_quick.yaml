@@ -1,0 +1,31 @@
+description: >
+  The ablation study of docs/ablation.md, cut to what one workstation runs in well under an hour:
+  ablation.yaml with one seed and three masses (42 runs of 10 s simulated).
+base: standing.yaml
+time_limit: 1800
+grid:
+  estimator.type: [none, static_wrench, ceres_inertial, oracle]
+  controller.com_zmp.resolver: [mecom, whole_body]
+  plant.simbody_humanoid.payloads[0].mass: [1.0, 3.0, 6.0]
+variants:
+  controller:
+    augmented: {controller.type: com_zmp, controller.com_zmp.augmentation: true}
+    no_augmentation: {controller.type: com_zmp, controller.com_zmp.augmentation: false}
+    # The "previous approach" of the paper: the measured ZMP deviation slowly shifts the CoM reference.
+    reference_shift: {controller.type: com_zmp, controller.com_zmp.augmentation: false, controller.com_zmp.reference: shift}
+    hold_posture: {controller.type: hold_posture}
+  scenario:
+    standing: {}
+    # The basket arm swings (shoulder and elbow) from t = 1 s on, through the load and the unload.
+    # Only hold_posture can script an arm: com_zmp holds its arms' joints or their hands in space.
+    moving_arm:
+      controller.hold_posture.sinusoids:
+        - {joint: r_shoulder_pitch, amplitude: 0.15, frequency: 0.4, start: 1.0}
+        - {joint: r_elbow, amplitude: 0.15, frequency: 0.3, start: 1.0}
+seeds: [1]
+exclude:
+  # Without augmentation the estimate changes nothing: one estimator (none) stands for all.
+  - {controller: [no_augmentation, reference_shift, hold_posture], estimator.type: [static_wrench, ceres_inertial, oracle]}
+  # hold_posture has no resolver.
+  - {controller: hold_posture, controller.com_zmp.resolver: whole_body}
+  - {controller: [augmented, no_augmentation, reference_shift], scenario: moving_arm}

@@ -1,0 +1,130 @@
+#!/usr/bin/python3
+"""Summary figures and table of a sweep folder (`counterpoise sweep --plot`, docs/sweeps.md).
+
+Reads DIR/summary.csv. The x axis is the swept payload mass when there is one (a column ending in
+'.mass'), else the first numeric swept column; one line per combination of the other swept columns
+(seeds averaged, their range shaded). Writes DIR/sweep_<metric>.png for each plotted metric and
+DIR/summary.md (per metric, a table of lines against x, in mm), which it also prints.
+
+Run with Debian's interpreter (it has python3-matplotlib): /usr/bin/python3 -E plot_sweep.py DIR
+"""
+import csv
+import math
+import os
+import sys
+
+METRICS = [
+    ("com_shift_toward_load_plateau_m", "true CoM shift toward the load at full load [mm]"),
+    ("zmp_shift_toward_load_plateau_m", "ZMP shift toward the load at full load [mm]"),
+    ("pelvis_shift_toward_load_plateau_m", "pelvis shift toward the load at full load [mm]"),
+    ("com_deviation_steady_max_m", "largest steady-state CoM deviation [mm]"),
+    ("zmp_deviation_max_m", "largest ZMP deviation (loads included) [mm]"),
+]
+FIXED = {"run_id", "status", "error"}
+
+
+def read_summary(path):
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit(f"plot_sweep: {path}: no runs")
+    header = list(rows[0].keys())
+    swept = header[1:header.index("status")]
+    return rows, swept
+
+
+def number(text):
+    try:
+        v = float(text)
+    except (TypeError, ValueError):
+        return None
+    return v if math.isfinite(v) else None
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit("usage: plot_sweep.py SWEEP_DIR")
+    folder = sys.argv[1]
+    rows, swept = read_summary(os.path.join(folder, "summary.csv"))
+    complete = [r for r in rows if r["status"] == "complete"]
+    others = [c for c in swept if c != "seed"]
+    x_col = next((c for c in others if c.endswith(".mass")), None)
+    if x_col is None:
+        x_col = next((c for c in others if all(number(r[c]) is not None for r in rows)), None)
+    if x_col is None:
+        sys.exit("plot_sweep: no numeric swept column to put on the x axis")
+    # Lines: the other swept columns that vary.
+    line_cols = [c for c in others if c != x_col and len({r[c] for r in rows}) > 1]
+
+    def line_of(r):
+        return ", ".join(f"{r[c]}" for c in line_cols) or "all runs"
+
+    groups = {}
+    for r in complete:
+        groups.setdefault(line_of(r), {}).setdefault(number(r[x_col]), []).append(r)
+    metrics = [(m, label) for m, label in METRICS if any(number(r.get(m)) is not None for r in complete)]
+
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    for metric, label in metrics:
+        fig, ax = plt.subplots(figsize=(10, 5.5))
+        colours = plt.cm.tab20.colors
+        for i, name in enumerate(sorted(groups)):
+            xs, mean, low, high = [], [], [], []
+            for x in sorted(groups[name]):
+                values = [1000.0 * number(r[metric]) for r in groups[name][x] if number(r.get(metric)) is not None]
+                if not values:
+                    continue
+                xs.append(x)
+                mean.append(sum(values) / len(values))
+                low.append(min(values))
+                high.append(max(values))
+            if not xs:
+                continue
+            # Twenty colours, and a new line style every twenty lines.
+            (drawn,) = ax.plot(xs, mean, marker="os^D"[i // 20 % 4], linestyle=["-", "--", ":", "-."][i // 20 % 4],
+                               color=colours[i % 20], label=name)
+            if any(h > l for h, l in zip(high, low)):
+                ax.fill_between(xs, low, high, color=drawn.get_color(), alpha=0.15)
+        ax.set_xlabel(x_col)
+        ax.set_ylabel(label)
+        ax.grid(True, alpha=0.3)
+        ax.axhline(0.0, color="black", linewidth=0.8)
+        ax.legend(title=", ".join(line_cols) or None, fontsize=7, title_fontsize=8, loc="center left",
+                  bbox_to_anchor=(1.01, 0.5))
+        fig.tight_layout()
+        path = os.path.join(folder, f"sweep_{metric}.png")
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        print(f"plot_sweep: {path}", file=sys.stderr)
+
+    # One table per metric: a row per line, a column per x value; seeds averaged, in mm.
+    xs = sorted({x for g in groups.values() for x in g})
+    lines = []
+    for metric, label in metrics:
+        lines.append(f"**{metric}**: {label}, by {x_col}\n")
+        lines.append(f"| {', '.join(line_cols) or 'runs'} | " + " | ".join(f"{x:g}" for x in xs) + " |")
+        lines.append("|---|" + "---:|" * len(xs))
+        for name in sorted(groups):
+            cells = []
+            for x in xs:
+                values = [1000.0 * number(r[metric]) for r in groups[name].get(x, []) if number(r.get(metric)) is not None]
+                fell = any(r.get("outcome") not in ("completed", "") for r in groups[name].get(x, []))
+                cell = f"{sum(values) / len(values):+.2f}" if values else "-"
+                cells.append(cell + (" (fell)" if fell else ""))
+            lines.append(f"| {name} | " + " | ".join(cells) + " |")
+        lines.append("")
+    failed = [r for r in rows if r["status"] != "complete"]
+    fell = [r for r in complete if r.get("outcome") not in ("completed", None, "")]
+    lines.append(f"{len(complete)} of {len(rows)} runs complete; {len(fell)} with an outcome other than "
+                 f"'completed'; {len(failed)} not complete. Metrics in mm, mean over seeds.")
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(folder, "summary.md"), "w") as f:
+        f.write(text)
+    print(text, end="")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,2 @@
+plant: {type: pendulum}
+controller: {type: hold_posture}

@@ -1,0 +1,173 @@
+// The control tick allocates nothing on the heap once a run's state exists: robot model update,
+// static_wrench update, CoM–ZMP law and resolver (MECoM and the whole-body baseline).
+//
+// Its own executable: allocation_counter.h replaces malloc for the whole process.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "allocation_counter.h"
+#include "core/kinematics.h"
+#include "core/model_description.h"
+#include "core/runner.h"
+#include "core/zmp.h"
+
+namespace counterpoise {
+namespace {
+
+using testing::AllocationCounter;
+
+std::string Sizes(const AllocationCounter& counter) {
+  std::ostringstream text;
+  const long shown = std::min<long>(counter.count(), AllocationCounter::kSizesKept);
+  for (int i = 0; i < shown; ++i) text << (i ? ", " : "") << counter.size(i);
+  if (counter.count() > shown) text << ", ...";
+  return text.str();
+}
+
+#define SKIP_WITHOUT_COUNTER() \
+  if (!AllocationCounter::kAvailable) GTEST_SKIP() << "a sanitizer owns the allocator: nothing to count"
+
+// The counter sees the allocators the tick could use: operator new (the standard library) and
+// Eigen's malloc-based storage, including the temporary of a product assigned without noalias().
+TEST(Allocation, CounterSeesEveryAllocator) {
+  SKIP_WITHOUT_COUNTER();
+  Eigen::MatrixXd a = Eigen::MatrixXd::Random(8, 8), b = Eigen::MatrixXd::Random(8, 8), c(8, 8);
+  long news = 0, vectors = 0, eigen = 0, product = 0, noalias = 0;
+  {
+    AllocationCounter counter;
+    auto p = std::make_unique<int>(1);
+    news = counter.count();
+    std::vector<double> v(5);
+    vectors = counter.count() - news;
+    Eigen::VectorXd x(7);
+    eigen = counter.count() - news - vectors;
+    const long before = counter.count();
+    c = a * b;  // Eigen assumes aliasing: a temporary
+    product = counter.count() - before;
+    c.noalias() = a * b;
+    noalias = counter.count() - before - product;
+  }
+  EXPECT_EQ(news, 1);
+  EXPECT_EQ(vectors, 1);
+  EXPECT_EQ(eigen, 1);
+  EXPECT_EQ(product, 1);
+  EXPECT_EQ(noalias, 0);
+}
+
+TEST(Allocation, RobotModelUpdateAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  const RobotModel model = LoadRobotModel("mahru");
+  const KinematicModel km(model.robot);
+  KinematicData data(km);
+  const std::vector<PointMass> extra = {{model.robot.FindLink(model.description.payload_hand.link), 2.0,
+                                         Eigen::Vector3d(0.0, 0.0, -0.1)}};
+  Eigen::VectorXd q = InitialPosture(model);
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, km.num_joints());
+  const std::vector<AnkleSensorReading> ankles(2);
+  AllocationCounter counter;
+  for (int k = 0; k < 100; ++k) {
+    q[0] = 0.001 * k;
+    UpdateKinematics(km, q, Pose(), &data);
+    UpdateCenterOfMass(km, extra, &data);
+    CalcPointJacobian(km, data, km.joint_link(km.num_joints() - 1), Eigen::Vector3d(0.1, 0, 0), &J);
+    const Zmp zmp = CalcZmpFromAnkleSensors(ankles, Eigen::Vector3d(0, 0, -9.81));
+    (void)zmp;
+  }
+  counter.Stop();
+  EXPECT_EQ(counter.count(), 0) << "allocation sizes [bytes]: " << Sizes(counter);
+}
+
+// A real run of the default model: the plant advances and senses outside the count (its own
+// business), the estimator and the controller are counted over every tick after the first, while
+// the controller starts, the references are taken, a 1 kg object is loaded and the estimate
+// becomes valid (the virtual link of eq. 8–9 appears mid-count). BalanceController::Update returns
+// its JointCommand by value — two vectors of n joints, the interface's and not the controller's —
+// so every allocation counted inside it must be one of those two, and nothing else.
+void CheckTick(const std::string& resolver, const std::vector<std::string>& more = {}) {
+  std::vector<std::string> overrides = {
+      "controller.com_zmp.resolver=" + resolver, "controller.com_zmp.start_time=0.02",
+      "controller.com_zmp.reference_window=0.01",
+      "plant.simbody_humanoid.payloads=[{time: 0.03, duration: 0.05, name: box, mass: 1.0, action: load, "
+      "position: [0, 0, 0]}]"};
+  overrides.insert(overrides.end(), more.begin(), more.end());
+  const ExperimentConfig config = LoadExperiment(
+      std::string(COUNTERPOISE_SOURCE_DIR) + "/experiments/paper/fig6_control_augmentation.yaml", overrides);
+  Components c = BuildComponents(config);
+  auto sim = c.plant->Start(RandomStreams(config.seed));
+  ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
+  SensorSnapshot sensors = sim->Sense();
+  auto estimator_state = c.estimator->AllocateState();
+  auto controller_state = c.controller->AllocateState(sensors);
+  const long n = static_cast<long>(sensors.joints.q.size());
+  const std::size_t command_bytes = static_cast<std::size_t>(n) * sizeof(double);
+  long estimator_allocations = 0, controller_allocations = 0, ticks = 0, valid = 0;
+  std::string unexpected;
+  for (int k = 0; k <= 200; ++k) {
+    if (k > 0) {
+      ASSERT_TRUE(sim->AdvanceTo(k * 1e-3).ok()) << "tick " << k;
+      sensors = sim->Sense();
+    }
+    const bool count = k >= 1;  // after the first tick
+    PayloadEstimate estimate;
+    {
+      AllocationCounter counter;
+      estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), nullptr}, *estimator_state);
+      counter.Stop();
+      if (count) {
+        estimator_allocations += counter.count();
+        if (counter.count() > 0) unexpected += "\n  tick " + std::to_string(k) + ", static_wrench: " + Sizes(counter);
+      }
+    }
+    JointCommand command;
+    {
+      AllocationCounter counter;
+      command = c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state);
+      counter.Stop();
+      if (count) {
+        controller_allocations += counter.count();
+        bool only_command = counter.count() == 2;
+        for (int i = 0; i < std::min<long>(counter.count(), AllocationCounter::kSizesKept); ++i) {
+          only_command = only_command && counter.size(i) == command_bytes;
+        }
+        if (!only_command) {
+          unexpected += "\n  tick " + std::to_string(k) + ", com_zmp: " + Sizes(counter);
+        }
+      }
+    }
+    if (count) ++ticks;
+    if (estimate.valid && estimate.mass > 0.5) ++valid;
+    sim->Command(command);
+  }
+  EXPECT_GT(valid, 50) << "the object was never estimated: the augmentation path went untested";
+  EXPECT_EQ(estimator_allocations, 0) << resolver << ": static_wrench allocated" << unexpected;
+  EXPECT_EQ(controller_allocations, 2 * ticks)
+      << resolver << ": com_zmp allocated more than the returned command (2 × " << command_bytes
+      << " bytes a tick); allocation sizes [bytes] per tick:" << unexpected;
+}
+
+TEST(Allocation, MecomTickAllocatesNothingButTheReturnedCommand) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom");
+}
+
+TEST(Allocation, WholeBodyTickAllocatesNothingButTheReturnedCommand) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("whole_body");
+}
+
+// The embedded Cartesian motion of an arm, with the null-space posture task of a 7-dof arm on JVRC-1.
+TEST(Allocation, MecomTickWithCartesianArmsAllocatesNothingButTheReturnedCommand) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"controller.com_zmp.cartesian_arms=[left_arm]"});
+  const std::string jvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
+  if (!std::filesystem::exists(jvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << jvrc1;
+  CheckTick("mecom", {"plant.simbody_humanoid.model=" + jvrc1, "controller.com_zmp.cartesian_arms=[left_arm]"});
+}
+
+}  // namespace
+}  // namespace counterpoise

@@ -1,0 +1,105 @@
+// Golden metrics of the paper's three conditions: tests/golden/paper.yaml run as a sweep, every
+// metric against tests/golden/paper_metrics.json within its stored tolerance. On failure the whole
+// table is printed (golden, found, difference, tolerance). scripts/update-golden regenerates the
+// file and shows the diff.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace counterpoise {
+namespace {
+
+std::vector<std::map<std::string, std::string>> ReadCsvRows(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  auto split = [](const std::string& text) {
+    std::vector<std::string> cells;
+    std::string cell;
+    bool quoted = false;
+    for (char c : text) {
+      if (c == '"') quoted = !quoted;
+      else if (c == ',' && !quoted) cells.push_back(cell), cell.clear();
+      else cell += c;
+    }
+    cells.push_back(cell);
+    return cells;
+  };
+  std::vector<std::map<std::string, std::string>> rows;
+  if (!std::getline(in, line)) return rows;
+  const auto header = split(line);
+  while (std::getline(in, line)) {
+    const auto cells = split(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST(SweepGolden, PaperConditionsMatchTheirGoldenMetrics) {
+  const auto golden = nlohmann::json::parse(testing::ReadText(testing::SourcePath("tests/golden/paper_metrics.json")));
+  ASSERT_FALSE(golden["runs"].empty()) << "tests/golden/paper_metrics.json holds no runs: run scripts/update-golden";
+  const auto dir = testing::FreshDir("golden");
+  const auto result = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " sweep " +
+                                          testing::SourcePath("tests/golden/paper.yaml") + " --jobs 2 --out " +
+                                          (dir / "sweep").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const auto rows = ReadCsvRows(dir / "sweep/summary.csv");
+  ASSERT_EQ(rows.size(), golden["runs"].size());
+
+  std::ostringstream table;
+  table << std::left << std::setw(30) << "condition" << std::setw(36) << "metric" << std::right << std::setw(16)
+        << "golden" << std::setw(16) << "found" << std::setw(12) << "difference" << std::setw(11) << "tolerance\n";
+  bool ok = true;
+  for (const auto& row : rows) {
+    const std::string condition = row.at("condition");
+    ASSERT_TRUE(golden["runs"].contains(condition)) << "no golden metrics for " << condition;
+    ASSERT_EQ(row.at("status"), "complete") << condition << ": " << row.at("error");
+    const auto& expected = golden["runs"][condition];
+    for (const auto& [metric, value] : expected.items()) {
+      const auto cell = row.find(metric);
+      const std::string found = cell == row.end() ? "" : cell->second;
+      table << std::left << std::setw(30) << condition << std::setw(36) << metric << std::right;
+      if (value.is_string()) {
+        const bool same = found == value.get<std::string>();
+        ok = ok && same;
+        table << std::setw(16) << value.get<std::string>() << std::setw(16) << found << std::setw(23)
+              << (same ? "" : "DIFFERENT") << "\n";
+        continue;
+      }
+      if (!golden["tolerances"].contains(metric)) {
+        ADD_FAILURE() << "no tolerance for metric " << metric << " in tests/golden/paper_metrics.json";
+        ok = false;
+        continue;
+      }
+      const double tolerance = golden["tolerances"][metric].get<double>();
+      const double want = value.get<double>();
+      const double got = found.empty() ? std::nan("") : std::stod(found);
+      const double difference = got - want;
+      const bool within = std::abs(difference) <= tolerance;
+      ok = ok && within;
+      table << std::setprecision(6) << std::setw(16) << want << std::setw(16) << got << std::setw(12) << difference
+            << std::setw(11) << tolerance << (within ? "" : "  OUT OF TOLERANCE") << "\n";
+    }
+    for (const auto& [metric, value] : row) {
+      const bool bookkeeping = metric == "run_id" || metric == "condition" || metric == "status" || metric == "error";
+      if (!bookkeeping && !value.empty() && !expected.contains(metric)) {
+        ADD_FAILURE() << condition << ": metric " << metric << " = " << value
+                      << " has no golden value: run scripts/update-golden";
+      }
+    }
+  }
+  EXPECT_TRUE(ok) << "golden metrics differ (regenerate with scripts/update-golden if the change is intended):\n"
+                  << table.str();
+  if (ok) std::cout << table.str();
+}
+
+}  // namespace
+}  // namespace counterpoise

@@ -1,0 +1,132 @@
+// The plant's integrators: CVODE against Simbody's RK-Merson on the paper's experiments, the
+// treatment of control ticks against a tightly integrated reference, and solver failures.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "core/runner.h"
+#include "test_util.h"
+
+namespace counterpoise {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kPlant = "plant.simbody_humanoid.";
+
+struct PaperRun {
+  RunSummary summary;
+  nlohmann::json metrics;
+  testing::CsvTable trace;
+};
+
+PaperRun RunPaper(const std::string& file, std::vector<std::string> overrides, const std::string& tag) {
+  const ExperimentConfig config = LoadExperiment(testing::SourcePath("experiments/paper/" + file), overrides);
+  const auto dir = testing::FreshDir(tag);
+  PaperRun run;
+  run.summary = RunExperiment(config, {dir / "out", false, "", false});
+  run.metrics = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
+  run.trace = testing::ReadCsv(dir / "out/trace.csv");
+  return run;
+}
+
+// The metrics the paper's figures are read from: plateaus and steady-state deviations.
+void ExpectSameFigure(const std::string& file) {
+  const PaperRun cvode = RunPaper(file, {kPlant + "integrator=cvode_bdf", kPlant + "accuracy=1e-4"}, "cvode");
+  const PaperRun merson = RunPaper(file, {kPlant + "integrator=rk_merson", kPlant + "accuracy=1e-4"}, "merson");
+  ASSERT_EQ(cvode.summary.outcome, Outcome::kCompleted) << cvode.summary.message;
+  ASSERT_EQ(merson.summary.outcome, Outcome::kCompleted) << merson.summary.message;
+  for (const char* key : {"com_shift_toward_load_plateau_m", "zmp_shift_toward_load_plateau_m",
+                          "pelvis_shift_toward_load_plateau_m", "com_deviation_steady_max_m",
+                          "zmp_deviation_steady_max_m"}) {
+    const double a = cvode.metrics[key].get<double>(), b = merson.metrics[key].get<double>();
+    EXPECT_NEAR(a, b, 0.5e-3) << file << " " << key << ": cvode_bdf " << a << ", rk_merson " << b
+                              << ", difference " << a - b;
+  }
+}
+
+TEST(Integrators, CvodeAndRkMersonAgreeOnFig4) { ExpectSameFigure("fig4_no_control.yaml"); }
+TEST(Integrators, CvodeAndRkMersonAgreeOnFig5) { ExpectSameFigure("fig5_control_no_augmentation.yaml"); }
+TEST(Integrators, CvodeAndRkMersonAgreeOnFig6) { ExpectSameFigure("fig6_control_augmentation.yaml"); }
+
+// Largest difference of columns between two traces logged at the same times.
+double MaxDifference(const testing::CsvTable& a, const testing::CsvTable& b, const std::vector<std::string>& columns) {
+  EXPECT_EQ(a.rows.size(), b.rows.size());
+  double worst = 0;
+  for (std::size_t r = 0; r < std::min(a.rows.size(), b.rows.size()); ++r) {
+    EXPECT_EQ(a.At(r, "t"), b.At(r, "t"));
+    for (const auto& c : columns) worst = std::max(worst, std::abs(a.At(r, c) - b.At(r, c)));
+  }
+  return worst;
+}
+
+// The default treatment of ticks — servo targets ramped over each control period (first-order
+// hold), the integrator stopping at every tick without a restart — against the plainest one, a
+// sample-and-hold with the integrator restarted at every tick, integrated a thousand times more
+// tightly. Two loads happen in the window; the controller acts from 1 s on.
+TEST(Integrators, TickTreatmentStaysWithinHalfAMillimetreOfATightReference) {
+  const std::vector<std::string> window = {"duration=8"};
+  std::vector<std::string> reference = window;
+  reference.push_back(kPlant + "accuracy=1e-7");
+  reference.push_back(kPlant + "command_interpolation=zero_order_hold");
+  const PaperRun fast = RunPaper("fig6_control_augmentation.yaml", window, "default");
+  const PaperRun tight = RunPaper("fig6_control_augmentation.yaml", reference, "reference");
+  ASSERT_EQ(fast.summary.outcome, Outcome::kCompleted) << fast.summary.message;
+  ASSERT_EQ(tight.summary.outcome, Outcome::kCompleted) << tight.summary.message;
+  const double com = MaxDifference(fast.trace, tight.trace, {"true_com_x", "true_com_y"});
+  const double zmp = MaxDifference(fast.trace, tight.trace, {"zmp_x", "zmp_y"});
+  EXPECT_LE(com, 0.5e-3) << "true CoM differs from the reference by up to " << com << " m";
+  EXPECT_LE(zmp, 0.5e-3) << "ZMP differs from the reference by up to " << zmp << " m";
+  // The reference really is a different computation: far more work.
+  EXPECT_GT(tight.trace.Last("integrator_rhs_evaluations"), 3 * fast.trace.Last("integrator_rhs_evaluations"));
+}
+
+class EveryIntegrator : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryIntegrator, StandsAndLoadsTheBasket) {
+  const PaperRun run = RunPaper("fig6_control_augmentation.yaml",
+                           {kPlant + "integrator=" + GetParam(), "duration=0.3",
+                            kPlant + "payloads=[{time: 0.1, name: box, mass: 1.0, action: load, duration: 0.05}]"},
+                           GetParam());
+  ASSERT_EQ(run.summary.outcome, Outcome::kCompleted) << run.summary.message;
+  EXPECT_GT(run.trace.Last("integrator_steps"), 0);
+  EXPECT_NEAR(run.trace.Last("true_payload_mass"), 1.0, 1e-12);
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, EveryIntegrator,
+                         ::testing::Values("cvode_bdf", "cpodes", "rk_merson", "rk3", "semi_explicit_euler2"));
+
+// An impossible budget of steps ends the run as integrator_failed with the solver's message and
+// the simulated time, for CVODE (its own "mxstep" message) and for a Simbody integrator.
+TEST(Integrators, ATinyStepLimitEndsTheRunAsIntegratorFailed) {
+  for (const std::string integrator : {"cvode_bdf", "rk_merson"}) {
+    const PaperRun run = RunPaper("fig6_control_augmentation.yaml",
+                             {kPlant + "integrator=" + integrator, kPlant + "max_steps=1", "duration=0.5"},
+                             integrator);
+    EXPECT_EQ(run.summary.outcome, Outcome::kIntegratorFailed) << integrator;
+    EXPECT_THAT(run.summary.message, HasSubstr(integrator + " failed at t = ")) << run.summary.message;
+    EXPECT_THAT(run.summary.message, HasSubstr("plant.max_steps")) << run.summary.message;
+    if (integrator == "cvode_bdf") {
+      EXPECT_THAT(run.summary.message, HasSubstr("mxstep")) << run.summary.message;
+    }
+    EXPECT_EQ(run.metrics["outcome"], "integrator_failed");
+    EXPECT_LT(run.metrics["outcome_time_s"].get<double>(), 0.5);
+  }
+}
+
+TEST(Integrators, AnUnknownIntegratorIsRefusedWithTheChoices) {
+  try {
+    LoadExperiment(testing::SourcePath("experiments/paper/fig6_control_augmentation.yaml"),
+                   {kPlant + "integrator=euler"});
+    FAIL() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("integrator"));
+    EXPECT_THAT(e.what(), HasSubstr("cvode_bdf"));
+  }
+}
+
+}  // namespace
+}  // namespace counterpoise
