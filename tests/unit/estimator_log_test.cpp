@@ -103,7 +103,7 @@ TEST(EstimateCommand, EstimatesARecordedLogAndWritesTheEstimates) {
   for (const char* estimator : {"static_wrench", "ceres_inertial"}) {
     const auto result = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " estimate --estimator " + estimator +
                                             " --set " + estimator + ".tool.source=none --log " + (dir / "in.csv").string() +
-                                            " --out " + (dir / "out.csv").string());
+                                            " --out " + (dir / "out.csv").string() + " --force");
     ASSERT_EQ(result.exit_code, 0) << result.output;
     const auto out = testing::ReadCsv(dir / "out.csv");
     EXPECT_EQ(out.header, (std::vector<std::string>{"t", "mass", "com_x", "com_y", "com_z", "valid"}));
