@@ -15,6 +15,8 @@ target_sources(counterpoise PRIVATE
   result_folder.cpp
   robot_description.cpp
   runner.cpp
+  sensor_faults.cpp
+  sensor_screen.cpp
   sweep.cpp
   sweep_runner.cpp
   trace.cpp

@@ -2,16 +2,20 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
 #include "core/build_info.h"
 #include "core/metrics.h"
 #include "core/plugin_loader.h"
 #include "core/result_folder.h"
+#include "core/sensor_screen.h"
 #include "core/trace.h"
 
 namespace counterpoise {
@@ -91,6 +95,44 @@ std::string FirstNonFinite(const JointCommand& cmd, const PlantInfo& info) {
   return {};
 }
 
+// What of a valid estimate is not finite ("mass", "CoM"), or null.
+const char* FirstNonFinite(const PayloadEstimate& e) {
+  if (!e.valid) return nullptr;
+  if (!std::isfinite(e.mass)) return "mass";
+  if (!e.com.allFinite()) return "CoM";
+  return nullptr;
+}
+
+// Keeps the warnings logged during a run (by the runner or any plugin, through spdlog) for its
+// manifest, besides printing them as usual.
+class WarningCapture {
+ public:
+  WarningCapture() : sink_(std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(kKept)) {
+    sink_->set_level(spdlog::level::warn);
+    sink_->set_pattern("%v");
+    spdlog::default_logger()->sinks().push_back(sink_);
+  }
+  ~WarningCapture() {
+    auto& sinks = spdlog::default_logger()->sinks();
+    sinks.erase(std::remove(sinks.begin(), sinks.end(), sink_), sinks.end());
+  }
+  WarningCapture(const WarningCapture&) = delete;
+  WarningCapture& operator=(const WarningCapture&) = delete;
+
+  nlohmann::json warnings() const {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::string w : sink_->last_formatted()) {
+      while (!w.empty() && (w.back() == '\n' || w.back() == '\r')) w.pop_back();
+      list.push_back(w);
+    }
+    return list;
+  }
+
+ private:
+  static constexpr std::size_t kKept = 100;  // a run that warns more says so often enough
+  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
+};
+
 class Manifest {
  public:
   Manifest(const ExperimentConfig& config, const RunOptions& options, const Components& c) {
@@ -141,6 +183,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
 
   RunSummary summary;
   summary.dir = folder.dir();
+  const WarningCapture warnings;
   const auto wall_start = std::chrono::steady_clock::now();
   try {
     RandomStreams random(config.seed);
@@ -148,7 +191,8 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
 
     std::vector<std::string> columns = {"t", "zmp_x", "zmp_y", "zmp_fz"};
     for (const auto& joint : info.joint_names) columns.push_back("q_" + joint);
-    for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid"}) {
+    for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "wrist_nonfinite",
+                             "wrist_stale", "wrist_saturated", "sensor_repairs"}) {
       columns.push_back(name);
     }
     for (const auto& name : c.plant->TraceColumns()) columns.push_back(name);
@@ -169,6 +213,8 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     const long ticks = std::lround(config.duration * config.control_rate);
     PlantStatus status = sim->AdvanceTo(0.0);
     SensorSnapshot sensors = sim->Sense();
+    SensorScreen screen;
+    screen.Repair(&sensors);
     std::unique_ptr<ComponentState> estimator_state = c.estimator->AllocateState();
     std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(sensors);
     std::vector<double> row, wrist_row;
@@ -181,6 +227,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         status = sim->AdvanceTo(t);
         if (!status.ok()) break;
         sensors = sim->Sense();
+        screen.Repair(&sensors);
       }
       GroundTruth truth;
       const bool log_row = k % config.log.every == 0;
@@ -188,7 +235,12 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       const GroundTruth* oracle = truth_needed ? &truth : nullptr;
 
       if (!sensors.wrists.empty()) {
-        estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), oracle}, *estimator_state);
+        screen.UpdateEstimate(*c.estimator, EstimatorInput{sensors.wrists.front(), oracle}, *estimator_state, &estimate);
+        if (const char* bad = FirstNonFinite(estimate)) {
+          status = {Outcome::kNumericalFailure, t, std::string("non-finite ") + bad +
+                                                       " of the payload estimate from estimator " + config.estimator.type};
+          break;
+        }
       }
       const JointCommand command =
           c.controller->Update(ControllerInput{sensors, estimate, oracle}, *controller_state);
@@ -211,6 +263,10 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         row.push_back(estimate.mass);
         for (int i = 0; i < 3; ++i) row.push_back(estimate.com[i]);
         row.push_back(estimate.valid ? 1.0 : 0.0);
+        const ScreenCounts& counts = screen.counts();
+        for (long n : {counts.wrist_nonfinite, counts.wrist_stale, counts.wrist_saturated, counts.sensor_repairs}) {
+          row.push_back(static_cast<double>(n));
+        }
         sim->AppendTrace(&row);
         c.estimator->AppendTrace(*estimator_state, &row);
         c.controller->AppendTrace(*controller_state, &row);
@@ -235,12 +291,19 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       wrist_csv[w]->Close();
       folder.Commit(info.wrist_sensors[w] + ".csv");
     }
-    const nlohmann::json metrics = ComputeMetrics(trace, status, info, config.duration);
+    nlohmann::json metrics = ComputeMetrics(trace, status, info, config.duration);
+    const ScreenCounts& counts = screen.counts();
+    metrics["wrist_samples_nonfinite"] = counts.wrist_nonfinite;
+    metrics["wrist_samples_stale"] = counts.wrist_stale;
+    metrics["wrist_samples_saturated"] = counts.wrist_saturated;
+    metrics["sensor_readings_repaired"] = counts.sensor_repairs;
+    metrics["zmp_readings_invalid"] = counts.zmp_invalid;
     folder.WriteFile("metrics.json", metrics.dump(2) + "\n");
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     manifest.json()["wall_time_s"] = wall;
     manifest.json()["outcome"] = ToString(status.outcome);
+    manifest.json()["warnings"] = warnings.warnings();
     summary.status = "complete";
     summary.outcome = status.outcome;
     summary.message = status.message;

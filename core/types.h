@@ -37,6 +37,7 @@ struct Wrench {
 struct ForceTorqueSample {
   std::string sensor;  ///< name from PlantInfo::force_torque_sensors
   Wrench wrench;
+  bool saturated = false;  ///< the sensor reports a channel at the end of its range (its status word)
 };
 
 /// Pelvis IMU: orientation, angular velocity and specific force as an accelerometer reports them.
@@ -68,6 +69,7 @@ struct WristSample {
   Eigen::Vector3d omega = Eigen::Vector3d::Zero();
   Eigen::Vector3d alpha = Eigen::Vector3d::Zero();
   bool has_motion = false;  ///< accel/omega/alpha were measured (false in a static-only log)
+  bool saturated = false;   ///< the sensor reported a channel at the end of its range
 };
 
 /// What an estimator believes the hand holds, beyond the known tool (eq. 6–7 of the paper).

@@ -11,6 +11,7 @@
 
 #include "core/registry.h"
 #include "core/sensor_noise.h"
+#include "plants/timed_force.h"
 
 namespace counterpoise {
 namespace {
@@ -114,25 +115,6 @@ class AnkleServo : public SimTK::Force::Custom::Implementation {
   double kp_, kd_, limit_;
 };
 
-class PushForce : public SimTK::Force::Custom::Implementation {
- public:
-  PushForce(const SimTK::MobilizedBody& pole, Vec3 station, PushConfig push)
-      : pole_(pole), station_(station), push_(push) {}
-  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
-                 SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
-    const double t = state.getTime();
-    if (push_.force == 0 || t < push_.start || t >= push_.start + push_.duration) return;
-    pole_.applyForceToBodyPoint(state, station_, Vec3(push_.force, 0, 0), body_forces);
-  }
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
-  bool dependsOnlyOnPositions() const override { return false; }
-
- private:
-  SimTK::MobilizedBody pole_;
-  Vec3 station_;
-  PushConfig push_;
-};
-
 class PendulumPlant;
 
 class PendulumSimulation final : public PlantSimulation {
@@ -209,7 +191,10 @@ class PendulumPlant final : public Plant {
     auto* servo = new AnkleServo(pole_, command_, config.kp, config.kd, config.torque_limit);
     servo_ = servo;
     SimTK::Force::Custom(forces_, servo);
-    SimTK::Force::Custom(forces_, new PushForce(pole_, com, config.push));
+    if (config.push.force != 0) {
+      SimTK::Force::Custom(forces_, new TimedForce(pole_, {config.push.start, config.push.duration, 0.0,
+                                                           Vec3(config.push.force, 0, 0), com}));
+    }
     system_.realizeTopology();
 
     info_.joint_names = {"ankle"};

@@ -18,6 +18,8 @@ counterpoise_test_plugin(unresolved_plugin)
 counterpoise_test_plugin(wrong_version_plugin COUNTERPOISE_PLUGIN_API_VERSION=999)
 # Breaks at run time (segfault, abort, hang): the sweep tests' crashing run.
 counterpoise_test_plugin(crashing_plugin)
+# Turns NaN at a given time: the runner's numerical-failure checks.
+counterpoise_test_plugin(nan_plugin)
 # Not a plugin: a shared library without the API-version symbol.
 add_library(not_a_plugin MODULE plugins/not_a_plugin.cpp)
 set_target_properties(not_a_plugin PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test_plugins)
@@ -43,6 +45,7 @@ add_executable(counterpoise_tests
   unit/plot_test.cpp
   unit/bad_input_test.cpp
   unit/fuzz_regression_test.cpp
+  unit/fault_test.cpp
   fuzz/fuzz_harness.cpp
 )
 target_compile_options(counterpoise_tests PRIVATE ${COUNTERPOISE_WARNINGS})

@@ -11,11 +11,13 @@
 
 #include "core/model_description.h"
 #include "core/registry.h"
+#include "core/sensor_faults.h"
 #include "core/sensor_noise.h"
 #include "core/wrist_kinematics.h"
 #include "core/zmp.h"
 #include "plants/humanoid/stiction_contact.h"
 #include "plants/humanoid/time_stepper.h"
+#include "plants/timed_force.h"
 
 namespace counterpoise {
 namespace {
@@ -134,6 +136,7 @@ struct HumanoidConfig {
   std::vector<PayloadEventConfig> payloads;
   PushConfig push;
   HumanoidNoiseConfig noise;
+  SensorFaultsConfig faults;
   FallConfig fall;
 
   template <class A>
@@ -157,6 +160,7 @@ struct HumanoidConfig {
     a.Check(CheckSchedule(payloads).empty(), "payloads", CheckSchedule(payloads));
     a("push", push, Doc("an external force on the pelvis"));
     a("noise", noise, Doc("sensor noise"));
+    a("faults", faults, Doc("sensor faults and bumps injected into the run, seeded (docs/faults.md)"));
     a("fall", fall, Doc("what counts as a fall"));
   }
 };
@@ -269,24 +273,6 @@ class ServoForce : public SimTK::Force::Custom::Implementation {
   SimTK::Measure_<SimTK::Vector>::Variable command_;
 };
 
-class PushForce : public SimTK::Force::Custom::Implementation {
- public:
-  PushForce(const SimTK::MobilizedBody& body, const PushConfig& push) : body_(body), push_(push) {}
-  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& body_forces,
-                 SimTK::Vector_<Vec3>&, SimTK::Vector&) const override {
-    const double t = state.getTime();
-    if (t < push_.start || t >= push_.start + push_.duration) return;
-    const double scale = push_.ramp > 0 ? SmoothStep((t - push_.start) / push_.ramp) : 1.0;
-    body_.applyForceToBodyPoint(state, Vec3(0), scale * ToSimTK(push_.force), body_forces);
-  }
-  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
-  bool dependsOnlyOnPositions() const override { return false; }
-
- private:
-  SimTK::MobilizedBody body_;
-  PushConfig push_;
-};
-
 struct PayloadTimeline {
   double time = 0, duration = 0;
   bool load = true;
@@ -372,6 +358,7 @@ class HumanoidSimulation final : public PlantSimulation {
  private:
   void ApplySwitch(std::size_t payload, bool load);
   std::optional<PlantStatus> CheckFall(const SimTK::State& state);
+  std::optional<PlantStatus> CheckFinite(const SimTK::State& state) const;
 
   const HumanoidPlant& plant_;
   std::unique_ptr<TimeStepper> stepper_;
@@ -384,6 +371,8 @@ class HumanoidSimulation final : public PlantSimulation {
   std::size_t next_switch_ = 0;
   std::vector<NoiseSource> ft_force_noise_, ft_torque_noise_;
   NoiseSource encoder_noise_, velocity_noise_, gyro_noise_, accel_noise_;
+  SensorFaults::Run faults_;
+  std::string bad_command_;  // the first non-finite servo target handed to Command()
   double outside_since_ = -1.0;
   double lost_since_ = -1.0;
   double initial_pelvis_z_ = 0.0;
@@ -456,7 +445,10 @@ class HumanoidPlant final : public Plant {
     pelvis_ = link_body_[robot.FindLink(desc.pelvis_link)];
     imu_link_ = robot.FindLink(desc.imu_link.empty() ? desc.pelvis_link : desc.imu_link);
     imu_ = link_body_[imu_link_];
-    if (config.push.duration > 0) SimTK::Force::Custom(forces_, new PushForce(pelvis_, config.push));
+    if (config.push.duration > 0) {
+      SimTK::Force::Custom(forces_, new TimedForce(pelvis_, {config.push.start, config.push.duration,
+                                                             config.push.ramp, ToSimTK(config.push.force), Vec3(0)}));
+    }
 
     // Feet and their contact spheres.
     std::vector<ContactSphere> spheres;
@@ -502,6 +494,7 @@ class HumanoidPlant final : public Plant {
       info_.payload_events.push_back({e.name, e.time, e.duration, it->mass, e.action == "load"});
     }
     SimTK::Force::Custom(forces_, new SupportForce(&payloads_, kGravity));
+    for (std::size_t i = 0; i < config.faults.bump.size(); ++i) AddBump(config.faults.bump[i], i);
 
     system_.realizeTopology();
 
@@ -518,9 +511,15 @@ class HumanoidPlant final : public Plant {
     command_.setValue(state, cmd);
     system_.realize(state, SimTK::Stage::Position);
     contact_->ResetAnchors(state);
+    for (std::size_t b = 0; b < matter_.getNumBodies(); ++b) body_names_.emplace_back("a payload");
+    for (std::size_t l = 0; l < link_body_.size(); ++l) {
+      if (link_body_[l].isInSubsystem()) body_names_[link_body_[l].getMobilizedBodyIndex()] = "link " + robot.links[l].name;
+    }
+    for (const auto& p : payloads_) body_names_[p.body.getMobilizedBodyIndex()] = "payload " + p.name;
 
     for (int j : robot.actuated) info_.joint_names.push_back(robot.joints[j].name);
     for (const auto& s : sensors_) info_.force_torque_sensors.push_back(s.name);
+    faults_.emplace(config.faults, FaultSignals(), "plant.simbody_humanoid.faults");
     if (payload_sensor_ >= 0) info_.wrist_sensors.push_back(sensors_[payload_sensor_].name);
     info_.initial_q = initial_q_;
     info_.gravity = kGravity;
@@ -569,6 +568,25 @@ class HumanoidPlant final : public Plant {
   int imu_link() const { return imu_link_; }
   const SimTK::Measure_<SimTK::Vector>::Variable& command() const { return command_; }
   const SimTK::Force::Gravity& gravity() const { return gravity_; }
+  const SensorFaults& faults() const { return *faults_; }
+  /// What a mobilized body is, for messages: "link NAME" or "payload NAME".
+  const std::string& body_name(SimTK::MobilizedBodyIndex b) const { return body_names_[b]; }
+
+  /// The signals faults can act on, in the order Sense() indexes them.
+  std::vector<SignalSpec> FaultSignals() const {
+    const std::vector<std::string> xyz = {"x", "y", "z"};
+    std::vector<SignalSpec> signals;
+    for (const auto& s : sensors_) {
+      signals.push_back({s.name + ".force", xyz});
+      signals.push_back({s.name + ".torque", xyz});
+    }
+    signals.push_back({"encoder", info_.joint_names});
+    signals.push_back({"encoder_velocity", info_.joint_names});
+    signals.push_back({"gyro", xyz});
+    signals.push_back({"accelerometer", xyz});
+    return signals;
+  }
+  int encoder_signal() const { return 2 * static_cast<int>(sensors_.size()); }
 
  private:
   SimTK::Body::Rigid MakeBody(int link) const {
@@ -618,6 +636,20 @@ class HumanoidPlant final : public Plant {
     return moved;
   }
 
+  void AddBump(const BumpFault& bump, std::size_t index) {
+    const std::string where = "plant.simbody_humanoid.faults.bump[" + std::to_string(index) + "].link";
+    int link = -1;
+    if (bump.link.empty()) {
+      if (payload_sensor_ < 0) throw InputError(where + ": expected a link name, as the model has no payload wrist sensor");
+      link = sensors_[payload_sensor_].link;
+    } else {
+      link = model_.robot.FindLink(bump.link);
+      if (link < 0) throw InputError(where + ": expected a link of the model, found '" + bump.link + "'");
+    }
+    SimTK::Force::Custom(forces_, new TimedForce(link_body_[link], {bump.start, bump.duration, 0.0,
+                                                                    ToSimTK(bump.force), Vec3(0)}));
+  }
+
   Config config_;
   RobotModel model_;
   SimTK::MultibodySystem system_;
@@ -637,6 +669,8 @@ class HumanoidPlant final : public Plant {
   SimTK::Measure_<SimTK::Vector>::Variable command_;
   Eigen::VectorXd initial_q_;
   PlantInfo info_;
+  std::optional<SensorFaults> faults_;
+  std::vector<std::string> body_names_;  // by mobilized body index
 };
 
 // --- The run -------------------------------------------------------------------------------------
@@ -659,7 +693,8 @@ HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomS
       encoder_noise_(plant.config().noise.encoder, random.Stream("encoder")),
       velocity_noise_(plant.config().noise.encoder_velocity, random.Stream("encoder_velocity")),
       gyro_noise_(plant.config().noise.gyro, random.Stream("imu.gyro")),
-      accel_noise_(plant.config().noise.accelerometer, random.Stream("imu.accelerometer")) {
+      accel_noise_(plant.config().noise.accelerometer, random.Stream("imu.accelerometer")),
+      faults_(plant.faults().Start(random)) {
   for (const auto& s : plant.sensors()) {
     ft_force_noise_.emplace_back(plant.config().noise.ft_force, random.Stream("ft." + s.name + ".force"));
     ft_torque_noise_.emplace_back(plant.config().noise.ft_torque, random.Stream("ft." + s.name + ".torque"));
@@ -699,6 +734,7 @@ void HumanoidSimulation::ApplySwitch(std::size_t index, bool load) {
 }
 
 PlantStatus HumanoidSimulation::AdvanceTo(double t) {
+  if (!bad_command_.empty()) return {Outcome::kNumericalFailure, stepper_->time(), bad_command_};
   try {
     while (true) {
       const bool switch_due = next_switch_ < switches_.size() && switches_[next_switch_].time <= t;
@@ -713,8 +749,37 @@ PlantStatus HumanoidSimulation::AdvanceTo(double t) {
   } catch (const std::exception& e) {
     return {Outcome::kIntegratorFailed, stepper_->time(), plant_.config().integrator + " failed: " + e.what()};
   }
+  if (auto bad = CheckFinite(stepper_->state())) return *bad;
   if (auto fall = CheckFall(stepper_->state())) return *fall;
   return {Outcome::kCompleted, stepper_->time(), {}};
+}
+
+// The first coordinate or speed of the state that is NaN or infinite, by body.
+std::optional<PlantStatus> HumanoidSimulation::CheckFinite(const SimTK::State& state) const {
+  const SimTK::Vector& q = state.getQ();
+  const SimTK::Vector& u = state.getU();
+  bool finite = true;
+  for (int i = 0; i < q.size() && finite; ++i) finite = std::isfinite(q[i]);
+  for (int i = 0; i < u.size() && finite; ++i) finite = std::isfinite(u[i]);
+  if (finite) return std::nullopt;
+  const auto& matter = plant_.matter();
+  for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+    const SimTK::MobilizedBody& body = matter.getMobilizedBody(b);
+    const int nq = body.getNumQ(state), nu = body.getNumU(state);
+    for (int k = 0; k < nq; ++k) {
+      if (!std::isfinite(body.getOneQ(state, k))) {
+        return PlantStatus{Outcome::kNumericalFailure, state.getTime(),
+                           "non-finite plant state: coordinate " + std::to_string(k) + " of " + plant_.body_name(b)};
+      }
+    }
+    for (int k = 0; k < nu; ++k) {
+      if (!std::isfinite(body.getOneU(state, k))) {
+        return PlantStatus{Outcome::kNumericalFailure, state.getTime(),
+                           "non-finite plant state: speed " + std::to_string(k) + " of " + plant_.body_name(b)};
+      }
+    }
+  }
+  return PlantStatus{Outcome::kNumericalFailure, state.getTime(), "non-finite plant state"};
 }
 
 std::optional<PlantStatus> HumanoidSimulation::CheckFall(const SimTK::State& state) {
@@ -768,6 +833,9 @@ SensorSnapshot HumanoidSimulation::Sense() {
     s.joints.q[i] = encoder_noise_.Apply(actuated[i].getOneQ(state, 0));
     s.joints.qd[i] = velocity_noise_.Apply(actuated[i].getOneU(state, 0));
   }
+  const int encoders = plant_.encoder_signal();
+  faults_.Apply(encoders, s.t, s.joints.q.data());
+  faults_.Apply(encoders + 1, s.t, s.joints.qd.data());
 
   // F/T sensors: the weld's reaction is what the parent applies to the distal link; the sensor
   // reports the opposite, the distal side's wrench on it, in its own axes.
@@ -784,6 +852,9 @@ SensorSnapshot HumanoidSimulation::Sense() {
       sample.wrench.force[k] = ft_force_noise_[i].Apply(force[k]);
       sample.wrench.torque[k] = ft_torque_noise_[i].Apply(torque[k]);
     }
+    const int signal = 2 * static_cast<int>(i);
+    sample.saturated = faults_.Apply(signal, s.t, sample.wrench.force.data());
+    sample.saturated |= faults_.Apply(signal + 1, s.t, sample.wrench.torque.data());
     s.force_torque.push_back(sample);
     sensor_poses.push_back(ToPose(X_GS));
   }
@@ -812,6 +883,8 @@ SensorSnapshot HumanoidSimulation::Sense() {
     s.imu.angular_velocity[k] = gyro_noise_.Apply(w[k]);
     s.imu.specific_force[k] = accel_noise_.Apply(a[k]);
   }
+  faults_.Apply(encoders + 2, s.t, s.imu.angular_velocity.data());
+  faults_.Apply(encoders + 3, s.t, s.imu.specific_force.data());
 
   // The payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
   // orientation and the measured joint angles (forward kinematics of the robot description).
@@ -828,13 +901,26 @@ SensorSnapshot HumanoidSimulation::Sense() {
       wrist_kinematics_.emplace(model);
     }
     // Central differences: the sample is the previous tick's (WristKinematics says why).
-    s.wrists.push_back(wrist_kinematics_->Update(s.t, s.force_torque[plant_.payload_sensor()].wrench, s.joints, s.imu));
+    const ForceTorqueSample& ft = s.force_torque[plant_.payload_sensor()];
+    s.wrists.push_back(wrist_kinematics_->Update(s.t, ft.wrench, s.joints, s.imu));
+    s.wrists.back().saturated = ft.saturated;
   }
   return s;
 }
 
 void HumanoidSimulation::Command(const JointCommand& command) {
   const int n = static_cast<int>(plant_.actuated().size());
+  // A servo target that is no number must never reach the servo: the next AdvanceTo() ends the
+  // run naming it instead.
+  for (int i = 0; i < n && bad_command_.empty(); ++i) {
+    const bool q_bad = i < command.q.size() && !std::isfinite(command.q[i]);
+    const bool qd_bad = i < command.qd.size() && !std::isfinite(command.qd[i]);
+    if (q_bad || qd_bad) {
+      bad_command_ = std::string("non-finite servo target ") + (q_bad ? "q" : "qd") + " of joint " +
+                     plant_.info().joint_names[i];
+    }
+  }
+  if (!bad_command_.empty()) return;
   const CommandLayout at{n};
   const double t = stepper_->time();
   bool changed = false;
