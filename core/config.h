@@ -371,6 +371,15 @@ void ConfigLister::operator()(const char* key, T& value, const FieldSpec& spec) 
     doc.doc = spec.doc();
     doc.constraints = spec.Constraints();
     keys_.push_back(std::move(doc));
+    if constexpr (detail::IsVector<T>::value) {
+      // The keys of each element of a list of maps, as `list[].key`.
+      if constexpr (detail::HasVisit<typename T::value_type>::value) {
+        typename T::value_type element{};
+        ConfigLister sub(path + "[]");
+        element.Visit(sub);
+        keys_.insert(keys_.end(), sub.keys().begin(), sub.keys().end());
+      }
+    }
   }
 }
 

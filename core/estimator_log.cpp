@@ -13,6 +13,7 @@
 
 #include "core/config.h"
 #include "core/errors.h"
+#include "core/sensor_screen.h"
 
 namespace counterpoise {
 namespace {
@@ -265,6 +266,8 @@ ReplayResult ReplayWristLog(const PayloadEstimator& estimator, const std::vector
   ReplayResult result;
   std::unique_ptr<ComponentState> state = estimator.AllocateState();
   const bool oracle = estimator.needs_ground_truth();
+  SensorScreen screen;  // as in a live run: a repeated sample does not reach the estimator
+  PayloadEstimate e;
   double total_us = 0.0;
   long count = 0;
   for (const WristSample& s : samples) {
@@ -276,7 +279,7 @@ ReplayResult ReplayWristLog(const PayloadEstimator& estimator, const std::vector
       gt_ptr = &gt;
     }
     const auto start = std::chrono::steady_clock::now();
-    const PayloadEstimate e = estimator.Update(EstimatorInput{s, gt_ptr}, *state);
+    screen.UpdateEstimate(estimator, EstimatorInput{s, gt_ptr}, *state, &e);
     const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     total_us += us;
     result.max_update_us = std::max(result.max_update_us, us);

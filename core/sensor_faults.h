@@ -24,7 +24,7 @@ struct FaultWindow {
 
   template <class A>
   void VisitWindow(A& a, bool with_channels = true) {
-    a("sensor", sensor, Doc("the signal, e.g. r_wrist_ft.force, encoder, gyro (docs/faults.md)").Required());
+    a("sensor", sensor, Doc("the signal: SENSOR.force or SENSOR.torque of an F/T sensor, encoder, encoder_velocity, gyro or accelerometer").Required());
     if (with_channels) {
       a("channels", channels, Doc("channels it affects (x, y, z, or joint names); empty: all"));
     }

@@ -511,11 +511,15 @@ class HumanoidPlant final : public Plant {
     command_.setValue(state, cmd);
     system_.realize(state, SimTK::Stage::Position);
     contact_->ResetAnchors(state);
-    for (std::size_t b = 0; b < matter_.getNumBodies(); ++b) body_names_.emplace_back("a payload");
+    for (int b = 0; b < matter_.getNumBodies(); ++b) body_names_.push_back("mobilized body " + std::to_string(b));
     for (std::size_t l = 0; l < link_body_.size(); ++l) {
       if (link_body_[l].isInSubsystem()) body_names_[link_body_[l].getMobilizedBodyIndex()] = "link " + robot.links[l].name;
     }
     for (const auto& p : payloads_) body_names_[p.body.getMobilizedBodyIndex()] = "payload " + p.name;
+    // A joint's coordinate belongs to its mobilizer (for a link with a sensor, the mount before it).
+    for (std::size_t i = 0; i < robot.actuated.size(); ++i) {
+      body_names_[actuated_mobilizers_[i].getMobilizedBodyIndex()] = "joint " + robot.joints[robot.actuated[i]].name;
+    }
 
     for (int j : robot.actuated) info_.joint_names.push_back(robot.joints[j].name);
     for (const auto& s : sensors_) info_.force_torque_sensors.push_back(s.name);
