@@ -70,11 +70,11 @@ SensorFaults::Run SensorFaults::Start(const RandomStreams& random) const {
   return run;
 }
 
-bool SensorFaults::Run::Apply(int signal, double t, double* values) {
+SensorFaults::Run::Flags SensorFaults::Run::Apply(int signal, double t, double* values) {
   const SensorFaults& f = *faults_;
   const SensorFaultsConfig& c = f.config_;
   const int n = static_cast<int>(f.signals_[signal].channels.size());
-  bool changed = false, saturated = false;
+  bool changed = false, saturated = false, stale = false;
 
   // Offsets first, then what the sensor's electronics do to the result (clip, lose, repeat).
   for (std::size_t i = 0; i < c.bias.size(); ++i) {
@@ -119,17 +119,15 @@ bool SensorFaults::Run::Apply(int signal, double t, double* values) {
     const bool lost = std::uniform_real_distribution<double>(0.0, 1.0)(dropout_streams_[i]) < c.dropout[i].probability;
     if (!lost) continue;
     // Stale: the last reading delivered comes again (NaN before there was one).
-    const bool stale = c.dropout[i].mode == "stale";
-    for (int k = 0; k < n; ++k) {
-      values[k] = stale && has_last_[signal] ? last[k] : std::numeric_limits<double>::quiet_NaN();
-    }
+    stale = c.dropout[i].mode == "stale" && has_last_[signal];
+    for (int k = 0; k < n; ++k) values[k] = stale ? last[k] : std::numeric_limits<double>::quiet_NaN();
     changed = true;
     break;
   }
   std::copy(values, values + n, last.begin());
   has_last_[signal] = 1;
   faulty_samples_ += changed ? 1 : 0;
-  return saturated;
+  return {saturated && !stale, stale};
 }
 
 }  // namespace counterpoise

@@ -139,9 +139,14 @@ class SensorFaults {
 
   class Run {
    public:
-    /// Applies the faults of `signal` at time t to its readings, in place. Returns true when a
-    /// saturation fault clipped a channel (the sensor would report it). Allocation-free.
-    bool Apply(int signal, double t, double* values);
+    /// What the sensor knows about a reading beyond its values.
+    struct Flags {
+      bool saturated = false;  ///< a saturation fault clipped a channel (the sensor's status says so)
+      bool stale = false;      ///< the reading is the last one delivered, again (its time stamp is old)
+    };
+
+    /// Applies the faults of `signal` at time t to its readings, in place. Allocation-free.
+    Flags Apply(int signal, double t, double* values);
 
     /// Readings the faults changed so far (a reading hit by two faults counts once).
     long faulty_samples() const { return faulty_samples_; }

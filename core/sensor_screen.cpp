@@ -1,5 +1,6 @@
 #include "core/sensor_screen.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace counterpoise {
@@ -58,11 +59,11 @@ SampleVerdict SensorScreen::Screen(const WristSample& s) {
     ++counts_.wrist_nonfinite;
     return SampleVerdict::kNonFinite;
   }
-  // Forces or torques repeated bit for bit are a packet delivered twice: a live sensor's noise
-  // and the robot's motion never give the same three numbers twice, and a repeat says nothing new.
-  const bool stale = has_wrench_ && (s.wrench.force == last_wrench_.force || s.wrench.torque == last_wrench_.torque);
-  last_wrench_ = s.wrench;
-  has_wrench_ = true;
+  // A sample measured no later than the one before is a packet delivered again (equal readings
+  // with fresh time stamps are not: a quantized sensor under a still load repeats its values).
+  const bool stale = has_sample_ && s.t <= last_t_;
+  last_t_ = std::max(last_t_, s.t);
+  has_sample_ = true;
   if (s.saturated) {
     ++counts_.wrist_saturated;
     return SampleVerdict::kSaturated;

@@ -38,6 +38,7 @@ struct ForceTorqueSample {
   std::string sensor;  ///< name from PlantInfo::force_torque_sensors
   Wrench wrench;
   bool saturated = false;  ///< the sensor reports a channel at the end of its range (its status word)
+  double stamp = 0.0;      ///< when the reading was measured [s]: older than the snapshot when stale
 };
 
 /// Pelvis IMU: orientation, angular velocity and specific force as an accelerometer reports them.
@@ -62,7 +63,7 @@ struct Zmp {
 ///        excluded (R_WSᵀ·p̈_S), [m/s²]. omega, alpha: angular velocity and acceleration of the
 ///        sensor frame, sensor axes.
 struct WristSample {
-  double t = 0.0;
+  double t = 0.0;  ///< when the wrench was measured [s]; a sample no newer than the one before is stale
   Wrench wrench;
   Eigen::Vector3d gravity = Eigen::Vector3d(0, 0, -9.81);
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();

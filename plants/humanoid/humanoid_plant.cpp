@@ -373,6 +373,7 @@ class HumanoidSimulation final : public PlantSimulation {
   NoiseSource encoder_noise_, velocity_noise_, gyro_noise_, accel_noise_;
   SensorFaults::Run faults_;
   std::string bad_command_;  // the first non-finite servo target handed to Command()
+  std::vector<double> delivered_stamp_;  // per F/T sensor: the time stamp of the last reading
   double outside_since_ = -1.0;
   double lost_since_ = -1.0;
   double initial_pelvis_z_ = 0.0;
@@ -698,7 +699,8 @@ HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomS
       velocity_noise_(plant.config().noise.encoder_velocity, random.Stream("encoder_velocity")),
       gyro_noise_(plant.config().noise.gyro, random.Stream("imu.gyro")),
       accel_noise_(plant.config().noise.accelerometer, random.Stream("imu.accelerometer")),
-      faults_(plant.faults().Start(random)) {
+      faults_(plant.faults().Start(random)),
+      delivered_stamp_(plant.sensors().size(), 0.0) {
   for (const auto& s : plant.sensors()) {
     ft_force_noise_.emplace_back(plant.config().noise.ft_force, random.Stream("ft." + s.name + ".force"));
     ft_torque_noise_.emplace_back(plant.config().noise.ft_torque, random.Stream("ft." + s.name + ".torque"));
@@ -857,8 +859,13 @@ SensorSnapshot HumanoidSimulation::Sense() {
       sample.wrench.torque[k] = ft_torque_noise_[i].Apply(torque[k]);
     }
     const int signal = 2 * static_cast<int>(i);
-    sample.saturated = faults_.Apply(signal, s.t, sample.wrench.force.data());
-    sample.saturated |= faults_.Apply(signal + 1, s.t, sample.wrench.torque.data());
+    const SensorFaults::Run::Flags force_flags = faults_.Apply(signal, s.t, sample.wrench.force.data());
+    const SensorFaults::Run::Flags torque_flags = faults_.Apply(signal + 1, s.t, sample.wrench.torque.data());
+    sample.saturated = force_flags.saturated || torque_flags.saturated;
+    // A reading delivered again carries the time it was first measured, as a sensor's sequence
+    // number would tell (partly stale counts as stale).
+    sample.stamp = force_flags.stale || torque_flags.stale ? delivered_stamp_[i] : s.t;
+    delivered_stamp_[i] = sample.stamp;
     s.force_torque.push_back(sample);
     sensor_poses.push_back(ToPose(X_GS));
   }
@@ -908,6 +915,7 @@ SensorSnapshot HumanoidSimulation::Sense() {
     const ForceTorqueSample& ft = s.force_torque[plant_.payload_sensor()];
     s.wrists.push_back(wrist_kinematics_->Update(s.t, ft.wrench, s.joints, s.imu));
     s.wrists.back().saturated = ft.saturated;
+    s.wrists.back().t = ft.stamp;
   }
   return s;
 }

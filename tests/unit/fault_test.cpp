@@ -29,7 +29,7 @@ TEST(SensorFaults, BiasAndDriftActOnlyInTheirWindowAndChannels) {
   SensorFaults::Run run = faults.Start(RandomStreams(1));
   for (double t : {0.5, 1.0, 1.5, 2.0, 3.0, 5.0}) {
     double force[3] = {1, 2, 3}, q[2] = {0.2, 0.4};
-    EXPECT_FALSE(run.Apply(0, t, force));
+    EXPECT_FALSE(run.Apply(0, t, force).saturated);
     run.Apply(1, t, q);
     const bool biased = t >= 1.0 && t < 2.0;
     EXPECT_EQ(force[0], 1) << "t = " << t;
@@ -45,10 +45,10 @@ TEST(SensorFaults, SaturationClipsAndSaysSo) {
   const SensorFaults faults(ParseFaults("saturation: [{sensor: wrist.force, range: 10}]"), kSignals, "faults");
   SensorFaults::Run run = faults.Start(RandomStreams(1));
   double inside[3] = {9.9, -9.9, 0};
-  EXPECT_FALSE(run.Apply(0, 0.0, inside));
+  EXPECT_FALSE(run.Apply(0, 0.0, inside).saturated);
   EXPECT_EQ(inside[0], 9.9);
   double outside[3] = {1, -25, 12};
-  EXPECT_TRUE(run.Apply(0, 0.1, outside));
+  EXPECT_TRUE(run.Apply(0, 0.1, outside).saturated);
   EXPECT_EQ(outside[0], 1);
   EXPECT_EQ(outside[1], -10);
   EXPECT_EQ(outside[2], 10);
@@ -63,14 +63,14 @@ TEST(SensorFaults, DropoutsGiveNanOrTheLastReadingDelivered) {
   run.Apply(0, 0.5, before);
   run.Apply(1, 0.5, q_before);
   double during[3] = {4, 5, 6}, q_during[2] = {0.3, 0.4};
-  run.Apply(0, 1.5, during);
-  run.Apply(1, 1.5, q_during);
+  EXPECT_TRUE(run.Apply(0, 1.5, during).stale);
+  EXPECT_FALSE(run.Apply(1, 1.5, q_during).stale) << "a NaN is lost, not stale";
   EXPECT_EQ(during[0], 1);
   EXPECT_EQ(during[1], 2);
   EXPECT_EQ(during[2], 3);
   EXPECT_TRUE(std::isnan(q_during[0]) && std::isnan(q_during[1])) << q_during[0] << " " << q_during[1];
   double after[3] = {7, 8, 9};
-  run.Apply(0, 2.0, after);
+  EXPECT_FALSE(run.Apply(0, 2.0, after).stale);
   EXPECT_EQ(after[0], 7);
 }
 
@@ -144,8 +144,11 @@ TEST(SensorScreen, OnlyUsableWristSamplesReachTheEstimator) {
   auto state = estimator.AllocateState();
   SensorScreen screen;
   PayloadEstimate estimate;
-  auto feed = [&](double fz, bool saturated = false) {
+  double t = 0.0;
+  auto feed = [&](double fz, bool saturated = false, bool stale = false) {
     WristSample s;
+    if (!stale) t += 0.001;
+    s.t = t;
     s.wrench.force = Eigen::Vector3d(0.1, 0.2, fz);
     s.wrench.torque = Eigen::Vector3d(0.01, fz / 100, 0.03);
     s.saturated = saturated;
@@ -153,13 +156,14 @@ TEST(SensorScreen, OnlyUsableWristSamplesReachTheEstimator) {
   };
   feed(10);
   feed(11);
-  feed(11);               // stale: the same wrench again
+  feed(11);               // the same reading, measured anew: a still load on a quantized sensor
+  feed(11, false, true);  // stale: delivered again, with its old time stamp
   feed(std::nan(""));     // non-finite
   feed(12, true);         // saturated
   EXPECT_FALSE(estimate.valid) << "a saturated sensor leaves no valid estimate";
   feed(13);
   EXPECT_TRUE(estimate.valid);
-  EXPECT_EQ(state->As<CountingEstimator::State>().updates, 3);
+  EXPECT_EQ(state->As<CountingEstimator::State>().updates, 4);
   EXPECT_EQ(screen.counts().wrist_stale, 1);
   EXPECT_EQ(screen.counts().wrist_nonfinite, 1);
   EXPECT_EQ(screen.counts().wrist_saturated, 1);
@@ -305,13 +309,19 @@ TEST(Faults, ASaturatedSensorInvalidatesTheEstimateAndTheControllerFallsBack) {
             mass = run.trace.Column("ctrl_augment_mass"), fallback = run.trace.Column("ctrl_augmentation_fallback");
   for (const auto& r : run.trace.rows) {
     const double time = r[t];
-    if (time >= 3.0 && time < 5.5) ASSERT_EQ(r[valid], 0) << "t = " << time;
-    if (time >= 3.0 && time < 3.99) ASSERT_NEAR(r[mass], 2.0, 0.05) << "held, t = " << time;
+    if (time >= 3.0 && time < 5.5) {
+      ASSERT_EQ(r[valid], 0) << "t = " << time;
+    }
+    if (time >= 3.0 && time < 3.99) {
+      ASSERT_NEAR(r[mass], 2.0, 0.05) << "held, t = " << time;
+    }
     if (time >= 4.01 && time < 5.5) {
       ASSERT_EQ(r[fallback], 1) << "t = " << time;
       ASSERT_EQ(r[mass], 0) << "fallen back, t = " << time;
     }
-    if (time >= 6.5) ASSERT_NEAR(r[mass], 2.0, 0.05) << "resumed, t = " << time;
+    if (time >= 6.5) {
+      ASSERT_NEAR(r[mass], 2.0, 0.05) << "resumed, t = " << time;
+    }
   }
   std::string warnings;
   for (const auto& w : run.manifest["warnings"]) warnings += w.get<std::string>() + "\n";
