@@ -1,9 +1,14 @@
 #include "core/plugin_loader.h"
 
 #include <dlfcn.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 
@@ -48,14 +53,50 @@ std::vector<std::string>& Loaded() {
   throw InputError("plugin " + path + " refused: " + reason);
 }
 
+// What a file type is called in a message.
+std::string KindOf(mode_t mode) {
+  if (S_ISREG(mode)) return "a regular file";
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISLNK(mode)) return "a symbolic link";
+  if (S_ISFIFO(mode)) return "a named pipe";
+  if (S_ISSOCK(mode)) return "a socket";
+  if (S_ISCHR(mode) || S_ISBLK(mode)) return "a device";
+  return "a special file";
+}
+
+// Why `path` cannot be used, from a stat() that failed with `error`: it does not exist (and, for a
+// dangling symbolic link, what it points to), a part of the path is not a directory, or it cannot
+// be reached (a directory on the way that may not be searched): the system's reason, not a guess.
+std::string WhyNot(const std::string& path, int error, const char* missing) {
+  if (error == ENOENT) {
+    struct stat link {};
+    if (::lstat(path.c_str(), &link) == 0 && S_ISLNK(link.st_mode)) {
+      std::error_code ec;
+      const std::string target = std::filesystem::read_symlink(path, ec).string();
+      return std::string(missing) + ": it is a symbolic link to '" + target + "', which does not exist";
+    }
+    return missing;
+  }
+  if (error == ENOTDIR) return std::string("cannot be read: ") + std::strerror(error) + " (a part of the path is a file)";
+  return std::string("cannot be read: ") + std::strerror(error);
+}
+
 }  // namespace
 
 void LoadPlugin(const std::string& path_text) {
   std::lock_guard<std::mutex> lock(g_mutex);
   std::error_code ec;
   const std::filesystem::path path = std::filesystem::absolute(path_text, ec).lexically_normal();
-  if (!std::filesystem::exists(path, ec)) Refuse(path_text, "no such file");
-  if (std::filesystem::is_directory(path, ec)) Refuse(path_text, "it is a directory, not a shared library");
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) Refuse(path_text, WhyNot(path.string(), errno, "no such file"));
+  if (S_ISDIR(info.st_mode)) Refuse(path_text, "it is a directory, not a shared library");
+  if (!S_ISREG(info.st_mode)) Refuse(path_text, "expected a shared library, found " + KindOf(info.st_mode));
+  // dlopen would say "cannot open shared object file" for a file it may not read; this says why.
+  if (const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC); fd < 0) {
+    Refuse(path_text, std::string("cannot be read: ") + std::strerror(errno));
+  } else {
+    ::close(fd);
+  }
   const std::string canonical = std::filesystem::canonical(path, ec).string();
   auto& loaded = Loaded();
   if (std::find(loaded.begin(), loaded.end(), canonical) != loaded.end()) return;
@@ -117,15 +158,21 @@ void LoadPluginsFromEnvironment() {
     const std::string dir = list.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
     start = colon == std::string::npos ? list.size() + 1 : colon + 1;
     if (dir.empty()) continue;
+    const std::string where = std::string(kPluginPathVariable) + ": " + dir + ": ";
+    struct stat info {};
+    if (::stat(dir.c_str(), &info) != 0) {
+      throw InputError(where + WhyNot(dir, errno, "no such directory") + " (expected a directory of *.so plugins)");
+    }
+    if (!S_ISDIR(info.st_mode)) {
+      throw InputError(where + "is not a directory: expected a directory of *.so plugins, found " + KindOf(info.st_mode) +
+                       " (the variable lists directories separated by ':', not plugin files)");
+    }
     std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec)) {
-      throw InputError(std::string(kPluginPathVariable) + ": " + dir + ": no such directory");
-    }
     std::vector<std::string> files;
-    for (const auto& item : std::filesystem::directory_iterator(dir, ec)) {
-      if (item.path().extension() == ".so") files.push_back(item.path().string());
+    for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+      if (it->path().extension() == ".so") files.push_back(it->path().string());
     }
-    if (ec) throw InputError(std::string(kPluginPathVariable) + ": " + dir + ": " + ec.message());
+    if (ec) throw InputError(where + "cannot be read: " + ec.message());
     std::sort(files.begin(), files.end());
     for (const auto& file : files) LoadPlugin(file);
   }

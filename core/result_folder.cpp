@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstring>
 
@@ -13,18 +14,37 @@ namespace counterpoise {
 namespace {
 
 void SyncFile(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd >= 0) {
     ::fsync(fd);
     ::close(fd);
   }
 }
 
+std::string HostName() {
+  char buffer[256] = {};
+  if (gethostname(buffer, sizeof(buffer) - 1) != 0 || buffer[0] == '\0') return "unknown-host";
+  // A host name has no '/', but a name that did would put the temporary in another folder.
+  for (char* c = buffer; *c != '\0'; ++c) {
+    if (*c == '/') *c = '_';
+  }
+  return buffer;
+}
+
 }  // namespace
 
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
+  // The counter tells apart two writes of one file by two threads of one process.
+  static std::atomic<unsigned long> counter{0};
+  static const std::string host = HostName();
+  return path.parent_path() / ("." + path.filename().string() + "." + host + "." + std::to_string(::getpid()) +
+                               "." + std::to_string(counter.fetch_add(1)) + ".tmp");
+}
+
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const std::filesystem::path tmp = TemporaryPathFor(path);
+  // O_CLOEXEC: a sweep forks its runs, which must not inherit a half-written file.
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw RunError(tmp.string() + ": cannot be written: " + std::strerror(errno));
   std::size_t written = 0;
   while (written < content.size()) {
@@ -33,6 +53,7 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
       if (errno == EINTR) continue;
       const std::string reason = std::strerror(errno);
       ::close(fd);
+      ::unlink(tmp.c_str());
       throw RunError(tmp.string() + ": write failed: " + reason);
     }
     written += static_cast<std::size_t>(n);
@@ -41,7 +62,10 @@ void WriteFileAtomically(const std::filesystem::path& path, const std::string& c
   ::close(fd);
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw RunError(path.string() + ": cannot be renamed into place: " + ec.message());
+  if (ec) {
+    ::unlink(tmp.c_str());
+    throw RunError(path.string() + ": cannot be renamed into place: " + ec.message());
+  }
 }
 
 ResultFolder::ResultFolder(std::filesystem::path dir, bool force) : dir_(std::move(dir)) {
@@ -74,13 +98,25 @@ void ResultFolder::WriteFile(const std::string& name, const std::string& content
 }
 
 std::filesystem::path ResultFolder::TemporaryPath(const std::string& name) const {
-  return dir_ / (name + ".tmp");
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Remembered: the caller opens the path, streams into it and commits it by name.
+  auto it = streamed_.find(name);
+  if (it == streamed_.end()) it = streamed_.emplace(name, TemporaryPathFor(dir_ / name)).first;
+  return it->second;
 }
 
 void ResultFolder::Commit(const std::string& name) const {
-  SyncFile(TemporaryPath(name));
+  std::filesystem::path tmp;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const auto it = streamed_.find(name);
+    CP_CHECK(it != streamed_.end(), "Commit(\"" + name + "\") without TemporaryPath(\"" + name + "\")");
+    tmp = it->second;
+    streamed_.erase(it);
+  }
+  SyncFile(tmp);
   std::error_code ec;
-  std::filesystem::rename(TemporaryPath(name), dir_ / name, ec);
+  std::filesystem::rename(tmp, dir_ / name, ec);
   if (ec) throw RunError((dir_ / name).string() + ": cannot be renamed into place: " + ec.message());
 }
 

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <string>
 
 namespace counterpoise {
@@ -18,15 +20,26 @@ class ResultFolder {
   /// Writes `content` to `name` atomically (temporary file, fsync, rename).
   void WriteFile(const std::string& name, const std::string& content) const;
 
-  /// The temporary path for a file that is streamed; Commit() renames it into place.
+  /// The temporary path for a file that is streamed (a TemporaryPathFor name, the same one on
+  /// every call until Commit); Commit() renames it into place.
   std::filesystem::path TemporaryPath(const std::string& name) const;
   void Commit(const std::string& name) const;
 
  private:
   std::filesystem::path dir_;
+  mutable std::mutex mutex_;
+  mutable std::map<std::string, std::filesystem::path> streamed_;  ///< name -> its temporary path
 };
 
-/// Writes `content` to `path` atomically; throws RunError when it cannot.
+/// A new temporary name for a file that will be renamed to `path`: in the same folder (a rename
+/// within one file system is atomic), hidden, and unique to this host, process and call —
+/// `DIR/.NAME.HOST.PID.N.tmp` — so that processes on several hosts sharing a folder (the shards
+/// of a sweep) can replace one file at the same time, the last rename winning with a whole file.
+/// It ends in ".tmp", which is what the cleanups of half-written files look for.
+std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
+
+/// Writes `content` to `path` atomically (a TemporaryPathFor file, fsync, rename; the temporary
+/// is removed when any step fails); throws RunError when it cannot.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);
 
 }  // namespace counterpoise

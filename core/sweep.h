@@ -62,12 +62,14 @@ struct Shard {
   }
 };
 
-/// Parses "I/N" (1 <= I <= N); throws InputError naming `where`.
+/// Parses "I/N" (1 <= I <= N); throws InputError naming `where`, what was expected and what was
+/// found ("3/2", "a/b", "1/2/3", "0/2", "1/0" are refused).
 Shard ParseShard(const std::string& text, const std::string& where = "--shard");
 
 /// The slice of a Slurm job array task: I = (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN) /
 /// SLURM_ARRAY_TASK_STEP + 1, N = SLURM_ARRAY_TASK_COUNT; nothing outside a job array. Throws
-/// InputError when the variables are inconsistent.
+/// InputError naming --shard and the variables when they are missing, not integers, or do not give
+/// a slice with 1 <= I <= N.
 std::optional<Shard> ShardFromSlurmEnvironment();
 
 }  // namespace counterpoise

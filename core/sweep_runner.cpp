@@ -60,31 +60,6 @@ std::string HostName() {
   return buffer;
 }
 
-// Written under a name no other process uses, then renamed: several shards may rebuild the
-// summary of one folder at the same time, and the last rename wins with a whole file.
-void ReplaceFile(const fs::path& path, const std::string& content) {
-  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + "." + HostName() + "." +
-                                             std::to_string(getpid()) + ".tmp");
-  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) throw RunError(tmp.string() + ": cannot be written: " + std::strerror(errno));
-  std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const std::string reason = std::strerror(errno);
-      ::close(fd);
-      throw RunError(tmp.string() + ": write failed: " + reason);
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  ::fsync(fd);
-  ::close(fd);
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw RunError(path.string() + ": cannot be renamed into place: " + ec.message());
-}
-
 std::string IsoTime() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
@@ -172,7 +147,7 @@ void WriteIndex(const fs::path& dir, const Sweep& sweep) {
     }
     return;
   }
-  ReplaceFile(path, index.dump(2) + "\n");
+  WriteFileAtomically(path, index.dump(2) + "\n");
 }
 
 // --- summary.csv ---------------------------------------------------------------------------------
@@ -507,7 +482,9 @@ SweepCounts RebuildSummary(const fs::path& dir) {
   const nlohmann::json index = ReadIndex(dir);
   SweepCounts counts;
   const std::string text = SummaryText(dir, index, &counts);
-  ReplaceFile(dir / "summary.csv", text);
+  // Several shards may rebuild one folder's summary at once: WriteFileAtomically's temporary
+  // names are unique per host and process, and the last rename wins with a whole file.
+  WriteFileAtomically(dir / "summary.csv", text);
   return counts;
 }
 

@@ -1,13 +1,21 @@
 #!/usr/bin/python3
-"""Summary figures and table of a sweep folder (`counterpoise sweep --plot`, docs/sweeps.md).
+"""Summary figures and table of a sweep folder (`counterpoise plot --sweep DIR`, docs/sweeps.md).
+
+Usage: plot_sweep.py [--dpi N] [--] SWEEP_DIR
 
 Reads DIR/summary.csv. The x axis is the swept payload mass when there is one (a column ending in
 '.mass'), else the first numeric swept column; one line per combination of the other swept columns
 (seeds averaged, their range shaded). Writes DIR/sweep_<metric>.png for each plotted metric and
-DIR/summary.md (per metric, a table of lines against x, in mm), which it also prints.
+DIR/summary.md (per metric, a table of lines against x, in mm).
 
-Run with Debian's interpreter (it has python3-matplotlib): /usr/bin/python3 -E plot_sweep.py DIR
+Each file is written to a temporary name and renamed. The written paths are printed, one a line.
+Exit codes: 0, 2 when the summary cannot be plotted (bad input: no runs, no complete run with a
+plotted metric, no numeric swept column), 1 for any other failure.
+
+`counterpoise plot --sweep DIR` checks the folder and runs this with Debian's interpreter (it has
+python3-matplotlib): /usr/bin/python3 -E plot_sweep.py --dpi 100 -- DIR
 """
+import argparse
 import csv
 import math
 import os
@@ -23,14 +31,43 @@ METRICS = [
 FIXED = {"run_id", "status", "error"}
 
 
+class PlotError(Exception):
+    pass
+
+
 def read_summary(path):
     with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
+        reader = csv.DictReader(f)
+        header = reader.fieldnames or []
+        if not header or header[0] != "run_id" or "status" not in header:
+            raise PlotError(f"{path}: expected a header 'run_id,<swept columns>,status,error,<metrics>', "
+                            f"found '{','.join(header)[:60]}'")
+        rows = list(reader)
     if not rows:
-        sys.exit(f"plot_sweep: {path}: no runs")
-    header = list(rows[0].keys())
+        raise PlotError(f"{path}: no runs; expected at least one row")
     swept = header[1:header.index("status")]
     return rows, swept
+
+
+def save(fig, path, dpi):
+    temporary = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp")
+    try:
+        fig.savefig(temporary, format="png", dpi=dpi)
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
+
+
+def write_text(path, text):
+    temporary = os.path.join(os.path.dirname(path), "." + os.path.basename(path) + ".tmp")
+    try:
+        with open(temporary, "w") as f:
+            f.write(text)
+        os.replace(temporary, path)
+    finally:
+        if os.path.exists(temporary):
+            os.remove(temporary)
 
 
 def number(text):
@@ -41,18 +78,18 @@ def number(text):
     return v if math.isfinite(v) else None
 
 
-def main():
-    if len(sys.argv) != 2:
-        sys.exit("usage: plot_sweep.py SWEEP_DIR")
-    folder = sys.argv[1]
-    rows, swept = read_summary(os.path.join(folder, "summary.csv"))
+def plot(folder, dpi):
+    """Draws the figures and writes summary.md; returns the paths written."""
+    summary = os.path.join(folder, "summary.csv")
+    rows, swept = read_summary(summary)
     complete = [r for r in rows if r["status"] == "complete"]
     others = [c for c in swept if c != "seed"]
     x_col = next((c for c in others if c.endswith(".mass")), None)
     if x_col is None:
         x_col = next((c for c in others if all(number(r[c]) is not None for r in rows)), None)
     if x_col is None:
-        sys.exit("plot_sweep: no numeric swept column to put on the x axis")
+        raise PlotError(f"{summary}: expected a swept column of numbers to put on the x axis, found "
+                        f"{'only ' + ', '.join(swept) if swept else 'no swept column'}")
     # Lines: the other swept columns that vary.
     line_cols = [c for c in others if c != x_col and len({r[c] for r in rows}) > 1]
 
@@ -63,11 +100,20 @@ def main():
     for r in complete:
         groups.setdefault(line_of(r), {}).setdefault(number(r[x_col]), []).append(r)
     metrics = [(m, label) for m, label in METRICS if any(number(r.get(m)) is not None for r in complete)]
+    if not metrics:
+        raise PlotError(f"{summary}: expected a complete run with one of the metrics "
+                        f"{', '.join(m for m, _ in METRICS)}, found none ({len(complete)} of {len(rows)} runs "
+                        "complete)")
 
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as error:
+        sys.exit(f"plot_sweep.py: matplotlib is not available to {sys.executable} ({error}); "
+                 "install it with scripts/install-deps (Debian package python3-matplotlib)")
 
+    written = []
     for metric, label in metrics:
         fig, ax = plt.subplots(figsize=(10, 5.5))
         colours = plt.cm.tab20.colors
@@ -96,9 +142,11 @@ def main():
                   bbox_to_anchor=(1.01, 0.5))
         fig.tight_layout()
         path = os.path.join(folder, f"sweep_{metric}.png")
-        fig.savefig(path, dpi=100)
-        plt.close(fig)
-        print(f"plot_sweep: {path}", file=sys.stderr)
+        try:
+            save(fig, path, dpi)
+        finally:
+            plt.close(fig)
+        written.append(path)
 
     # One table per metric: a row per line, a column per x value; seeds averaged, in mm.
     xs = sorted({x for g in groups.values() for x in g})
@@ -121,9 +169,27 @@ def main():
     lines.append(f"{len(complete)} of {len(rows)} runs complete; {len(fell)} with an outcome other than "
                  f"'completed'; {len(failed)} not complete. Metrics in mm, mean over seeds.")
     text = "\n".join(lines) + "\n"
-    with open(os.path.join(folder, "summary.md"), "w") as f:
-        f.write(text)
-    print(text, end="")
+    path = os.path.join(folder, "summary.md")
+    write_text(path, text)
+    written.append(path)
+    return written
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("sweep_dir")
+    parser.add_argument("--dpi", type=float, default=100.0)
+    args = parser.parse_args()
+    try:
+        written = plot(args.sweep_dir, args.dpi)
+    except PlotError as error:
+        # Exit code 2: the summary is bad input, which `counterpoise plot --sweep` reports as such.
+        print(f"plot_sweep.py: {error}", file=sys.stderr)
+        sys.exit(2)
+    except OSError as error:
+        sys.exit(f"plot_sweep.py: {error}")
+    for path in written:
+        print(path)
 
 
 if __name__ == "__main__":

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -26,6 +27,14 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands);
 void AddModelCommands(CLI::App& app, std::vector<Command>* commands);
 /// plot.
 void AddPlotCommands(CLI::App& app, std::vector<Command>* commands);
+
+inline constexpr double kDefaultPlotDpi = 100.0;
+
+/// `counterpoise plot --sweep DIR` (also `sweep --plot`): checks that DIR is a sweep folder with a
+/// summary.csv of at least one run, draws its figures with scripts/plot_sweep.py into DIR and prints
+/// the paths written. Throws InputError for a folder that cannot be plotted, RunError when the
+/// script cannot run or fails.
+int PlotSweep(const std::filesystem::path& dir, double dpi);
 /// sweep (and sweep-run, the process of one run of a sweep).
 void AddSweepCommands(CLI::App& app, std::vector<Command>* commands);
 

@@ -1,6 +1,8 @@
 // `counterpoise plot RUN_DIR`: the figures of one result folder, drawn by scripts/plot_run.py
 // (matplotlib, run by Debian's own Python interpreter). This file checks the folder, gathers what
 // the script needs from config.resolved.yaml and manifest.json, runs the script and reports.
+// `counterpoise plot --sweep DIR` does the same for a sweep folder's summary.csv with
+// scripts/plot_sweep.py.
 #include <fcntl.h>
 #include <poll.h>
 #include <spawn.h>
@@ -35,27 +37,31 @@ namespace fs = std::filesystem;
 // Debian's interpreter, which sees Debian's python3-matplotlib (another `python3` may come first
 // on PATH).
 constexpr const char* kPython = "/usr/bin/python3";
-constexpr const char* kScriptName = "plot_run.py";
+constexpr const char* kRunScript = "plot_run.py";
+constexpr const char* kSweepScript = "plot_sweep.py";
 constexpr const char* kExpectedFolder =
     "expected a result folder of `counterpoise run` (manifest.json, config.resolved.yaml, trace.csv, "
     "metrics.json)";
+constexpr const char* kExpectedSweepFolder =
+    "expected a sweep folder of `counterpoise sweep` (sweep.json, summary.csv, runs/)";
 
-fs::path ScriptsDir() {
+// The script `name`: in COUNTERPOISE_SCRIPTS_DIR when set, else in the source tree's scripts/.
+fs::path Script(const char* name) {
   if (const char* env = std::getenv("COUNTERPOISE_SCRIPTS_DIR"); env != nullptr && *env != '\0') {
     const fs::path dir(env);
-    if (!fs::is_regular_file(dir / kScriptName)) {
-      throw InputError("COUNTERPOISE_SCRIPTS_DIR=" + dir.string() + ": expected a folder holding " +
-                       kScriptName + ", found none");
+    if (!fs::is_regular_file(dir / name)) {
+      throw InputError("COUNTERPOISE_SCRIPTS_DIR=" + dir.string() + ": expected a folder holding " + name +
+                       ", found none");
     }
-    return dir;
+    return dir / name;
   }
   const fs::path dir(COUNTERPOISE_SCRIPTS_DIR);
-  if (!fs::is_regular_file(dir / kScriptName)) {
-    throw RunError((dir / kScriptName).string() +
+  if (!fs::is_regular_file(dir / name)) {
+    throw RunError((dir / name).string() +
                    ": not found; the plot script ships in the source tree's scripts/ folder (set "
                    "COUNTERPOISE_SCRIPTS_DIR to the folder that holds it)");
   }
-  return dir;
+  return dir / name;
 }
 
 // What is at `path`; not_found when nothing is. An unreadable folder on the way is bad input with
@@ -244,6 +250,31 @@ ChildResult RunChild(const std::vector<std::string>& args) {
   return result;
 }
 
+// Runs scripts/`name` with Debian's interpreter on `folder`, then passes on what it printed: the
+// paths written on stdout. The script's exit code 2 means that it found the folder's files
+// unplottable, which is bad input; any other failure is the script's.
+int RunPlotScript(const char* name, const std::vector<std::string>& options, const fs::path& folder) {
+  const fs::path script = Script(name);
+  // -E: PYTHON* variables meant for another interpreter must not reach this one.
+  std::vector<std::string> args = {kPython, "-E", script.string()};
+  args.insert(args.end(), options.begin(), options.end());
+  args.insert(args.end(), {"--", folder.string()});
+  const ChildResult child = RunChild(args);
+  std::string err = child.err;
+  while (!err.empty() && err.back() == '\n') err.pop_back();
+  if (WIFEXITED(child.status) && WEXITSTATUS(child.status) == kExitBadInput) {
+    throw InputError(err.empty() ? folder.string() + ": the plot script " + name + " refused its files" : err);
+  }
+  if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0) {
+    std::string how = WIFEXITED(child.status) ? "exit code " + std::to_string(WEXITSTATUS(child.status))
+                                              : "killed by signal " + std::to_string(WTERMSIG(child.status));
+    throw RunError("plot: " + script.string() + " failed (" + how + ")" + (err.empty() ? "" : ":\n" + err));
+  }
+  std::cerr << child.err;
+  std::cout << child.out;
+  return 0;
+}
+
 int PlotRun(const fs::path& run_dir, double dpi) {
   const fs::file_type type = TypeOf(run_dir);
   if (type == fs::file_type::not_found) throw InputError(run_dir.string() + ": no such folder; " + kExpectedFolder);
@@ -261,44 +292,77 @@ int PlotRun(const fs::path& run_dir, double dpi) {
   }
   spec["title"] = Title(run_dir, manifest, spec);
 
-  const fs::path script = ScriptsDir() / kScriptName;
   std::ostringstream dpi_text;
   dpi_text << dpi;
-  // -E: PYTHON* variables meant for another interpreter must not reach this one.
-  const ChildResult child = RunChild(
-      {kPython, "-E", script.string(), "--spec", spec.dump(), "--dpi", dpi_text.str(), "--", run_dir.string()});
-  if (WIFEXITED(child.status) && WEXITSTATUS(child.status) == kExitBadInput) {
-    // The script read the folder's files and found them unplottable (scripts/plot_run.py).
-    std::string err = child.err;
-    while (!err.empty() && err.back() == '\n') err.pop_back();
-    throw InputError(err.empty() ? run_dir.string() + ": the plot script refused its files" : err);
+  return RunPlotScript(kRunScript, {"--spec", spec.dump(), "--dpi", dpi_text.str()}, run_dir);
+}
+
+// summary.csv as `counterpoise sweep` writes it: a header from run_id to status, and a row per run.
+void CheckSummary(const fs::path& dir) {
+  const fs::path summary = dir / "summary.csv";
+  const fs::file_type type = TypeOf(summary);
+  if (type == fs::file_type::not_found) {
+    std::string message = dir.string() + ": no summary.csv; " + kExpectedSweepFolder;
+    if (TypeOf(dir / "sweep.json") == fs::file_type::regular) {
+      message += " (it has a sweep.json: `counterpoise sweep --merge " + dir.string() + "` rebuilds the summary)";
+    }
+    throw InputError(message);
   }
-  if (!WIFEXITED(child.status) || WEXITSTATUS(child.status) != 0) {
-    std::string how = WIFEXITED(child.status) ? "exit code " + std::to_string(WEXITSTATUS(child.status))
-                                              : "killed by signal " + std::to_string(WTERMSIG(child.status));
-    std::string err = child.err;
-    while (!err.empty() && err.back() == '\n') err.pop_back();
-    throw RunError("plot: " + script.string() + " failed (" + how + ")" + (err.empty() ? "" : ":\n" + err));
+  if (type != fs::file_type::regular) throw InputError(summary.string() + ": not a regular file; " + kExpectedSweepFolder);
+  std::ifstream in(summary);
+  std::string header;
+  if (!in || !std::getline(in, header) || header.empty()) {
+    throw InputError(summary.string() + ": cannot be read, or empty; expected a header 'run_id,...,status,error,...' "
+                     "and a row per run");
   }
-  std::cerr << child.err;
-  std::cout << child.out;
-  return 0;
+  if (header.rfind("run_id,", 0) != 0 || header.find(",status,") == std::string::npos) {
+    throw InputError(summary.string() + ": expected a header 'run_id,<swept columns>,status,error,<metrics>', found '" +
+                     header.substr(0, 60) + (header.size() > 60 ? "...'" : "'"));
+  }
+  std::string row;
+  while (std::getline(in, row) && row.empty()) {
+  }
+  if (row.empty()) {
+    throw InputError(summary.string() + ": a header but no runs; expected at least one row (a sweep of no runs "
+                     "has nothing to plot)");
+  }
 }
 
 }  // namespace
 
+int PlotSweep(const fs::path& dir, double dpi) {
+  const fs::file_type type = TypeOf(dir);
+  if (type == fs::file_type::not_found) throw InputError(dir.string() + ": no such folder; " + kExpectedSweepFolder);
+  if (type != fs::file_type::directory) throw InputError(dir.string() + ": not a folder; " + kExpectedSweepFolder);
+  CheckSummary(dir);
+  std::ostringstream dpi_text;
+  dpi_text << dpi;
+  return RunPlotScript(kSweepScript, {"--dpi", dpi_text.str()}, dir);
+}
+
 void AddPlotCommands(CLI::App& app, std::vector<Command>* commands) {
   struct Options {
-    std::string run_dir;
-    double dpi = 100.0;
+    std::string run_dir, sweep_dir;
+    double dpi = kDefaultPlotDpi;
   };
   auto o = std::make_shared<Options>();
   CLI::App* plot = app.add_subcommand(
       "plot", "draw a result folder's figures (CoM, ZMP and pelvis along the load direction, payload "
-              "mass) as PNG files inside it");
-  plot->add_option("run_dir", o->run_dir, "result folder written by `counterpoise run`")->required();
+              "mass), or with --sweep a sweep folder's summary figures, as PNG files inside it");
+  CLI::Option* run = plot->add_option("run_dir", o->run_dir, "result folder written by `counterpoise run`");
+  CLI::Option* sweep = plot->add_option(
+      "--sweep", o->sweep_dir,
+      "sweep folder written by `counterpoise sweep`: one figure per metric against the swept value "
+      "(DIR/sweep_<metric>.png) and DIR/summary.md, drawn by scripts/plot_sweep.py");
+  sweep->excludes(run);
   plot->add_option("--dpi", o->dpi, "resolution of the PNG files")->check(CLI::Range(20.0, 600.0));
-  commands->push_back({plot, [o] { return PlotRun(o->run_dir, o->dpi); }});
+  commands->push_back({plot, [o, sweep] {
+                         if (sweep->count() > 0) return PlotSweep(o->sweep_dir, o->dpi);
+                         if (o->run_dir.empty()) {
+                           throw InputError("plot: expected a result folder (RUN_DIR) or --sweep DIR, found neither");
+                         }
+                         return PlotRun(o->run_dir, o->dpi);
+                       }});
 }
 
 }  // namespace counterpoise::cli

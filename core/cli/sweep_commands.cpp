@@ -1,8 +1,6 @@
 // `counterpoise sweep`: many runs of one experiment, in parallel processes, resumable, sharded
 // over clusters (docs/sweeps.md). `counterpoise sweep-run` (hidden) is one run of a sweep: the
 // process each run executes in, its resolved config on stdin.
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -21,8 +19,6 @@
 #include "core/sweep.h"
 #include "core/sweep_runner.h"
 
-extern char** environ;
-
 namespace counterpoise::cli {
 namespace {
 
@@ -33,37 +29,6 @@ std::string SelfExecutable() {
   const ssize_t n = readlink("/proc/self/exe", buffer, sizeof(buffer) - 1);
   if (n <= 0) throw RunError(std::string("cannot find the counterpoise executable: ") + std::strerror(errno));
   return std::string(buffer, static_cast<std::size_t>(n));
-}
-
-fs::path ScriptsDir() {
-  if (const char* env = std::getenv("COUNTERPOISE_SCRIPTS_DIR"); env != nullptr && *env != '\0') return env;
-  return COUNTERPOISE_SCRIPTS_DIR;
-}
-
-// Draws the summary figures with scripts/plot_sweep.py (Debian's python3 with matplotlib).
-int PlotSweep(const fs::path& dir) {
-  const fs::path script = ScriptsDir() / "plot_sweep.py";
-  if (!fs::is_regular_file(script)) {
-    throw RunError(script.string() + ": not found (set COUNTERPOISE_SCRIPTS_DIR to the folder that holds it)");
-  }
-  if (!fs::is_regular_file(dir / "summary.csv")) {
-    throw InputError(dir.string() + ": no summary.csv; expected a sweep folder written by `counterpoise sweep`");
-  }
-  std::vector<std::string> args = {"/usr/bin/python3", "-E", script.string(), dir.string()};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int spawned = posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ);
-  if (spawned != 0) {
-    throw RunError(std::string("/usr/bin/python3: cannot run (") + std::strerror(spawned) +
-                   "); the plots need Debian's python3 and python3-matplotlib: run scripts/install-deps");
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw RunError("plot: " + script.string() + " failed");
-  return 0;
 }
 
 struct SweepCliOptions {
@@ -81,29 +46,53 @@ int ReportMerge(const fs::path& dir, const SweepCounts& counts) {
   return counts.complete == counts.total ? 0 : kExitRunFailed;
 }
 
+// `--plot` after a sweep or a merge: when some runs failed, the plot's refusal (e.g. no complete
+// run to draw) is reported but does not replace the sweep's own exit code.
+int PlotAfter(const fs::path& dir, int code) {
+  try {
+    PlotSweep(dir, kDefaultPlotDpi);
+  } catch (const InputError& e) {
+    if (code == 0) throw;
+    std::cerr << "sweep: not plotted: " << e.what() << "\n";
+  }
+  return code;
+}
+
 int RunSweepCommand(const SweepCliOptions& o) {
   if (!o.merge_dir.empty()) {
     if (!o.sweep_file.empty() || o.resume || !o.shard.empty() || !o.out_dir.empty() || !o.only.empty()) {
       throw InputError("--merge DIR: expected no sweep file, --out, --resume, --shard or --only with it");
     }
     const fs::path dir(o.merge_dir);
-    const int code = ReportMerge(dir, RebuildSummary(dir));
-    if (o.plot) PlotSweep(dir);
+    int code = ReportMerge(dir, RebuildSummary(dir));
+    if (o.plot) code = PlotAfter(dir, code);
     std::cout << dir.string() << "\n";
     return code;
   }
   if (o.sweep_file.empty()) throw InputError("sweep: expected a sweep file (or --merge DIR)");
+  // Before the sweep file, and with --list too: a bad slice is refused whatever else is asked.
+  Shard shard;
+  if (!o.shard.empty()) {
+    shard = ParseShard(o.shard);
+  } else if (const auto slurm = ShardFromSlurmEnvironment()) {
+    shard = *slurm;
+  }
   const Sweep sweep = LoadSweep(o.sweep_file, o.overrides);
   if (o.list) {
     std::cout << "run_id";
     for (const auto& c : sweep.columns) std::cout << '\t' << c;
     std::cout << '\n';
+    std::size_t listed = 0;
     for (const auto& run : sweep.runs) {
+      if (!shard.Contains(run.index)) continue;
+      ++listed;
       std::cout << run.id;
       for (const auto& label : run.labels) std::cout << '\t' << label;
       std::cout << '\n';
     }
-    std::cerr << "sweep: " << o.sweep_file << ": " << sweep.runs.size() << " runs, all valid\n";
+    std::cerr << "sweep: " << o.sweep_file << ": " << sweep.runs.size() << " runs, all valid";
+    if (shard.count > 1) std::cerr << "; slice " << shard.index << "/" << shard.count << ": " << listed << " listed";
+    std::cerr << "\n";
     return 0;
   }
 
@@ -111,11 +100,7 @@ int RunSweepCommand(const SweepCliOptions& o) {
   options.out_dir = o.out_dir.empty() ? fs::path("results") / fs::path(o.sweep_file).stem() : fs::path(o.out_dir);
   options.jobs = o.jobs > 0 ? o.jobs : DefaultJobs();
   options.resume = o.resume;
-  if (!o.shard.empty()) {
-    options.shard = ParseShard(o.shard);
-  } else if (const auto slurm = ShardFromSlurmEnvironment()) {
-    options.shard = *slurm;
-  }
+  options.shard = shard;
   if (o.time_limit >= 0) options.time_limit_s = o.time_limit;
   options.only = o.only;
   options.executable = SelfExecutable();
@@ -134,9 +119,10 @@ int RunSweepCommand(const SweepCliOptions& o) {
   std::cerr << ", " << outcome.failed << " failed";
   if (outcome.stop_signal) std::cerr << ", stopped by signal " << outcome.stop_signal;
   std::cerr << "; summary " << (options.out_dir / "summary.csv").string() << "\n";
-  if (o.plot && outcome.stop_signal == 0) PlotSweep(options.out_dir);
+  int code = outcome.exit_code();
+  if (o.plot && outcome.stop_signal == 0) code = PlotAfter(options.out_dir, code);
   std::cout << options.out_dir.string() << "\n";
-  return outcome.exit_code();
+  return code;
 }
 
 struct WorkerOptions {
@@ -188,8 +174,9 @@ void AddSweepCommands(CLI::App& app, std::vector<Command>* commands) {
   command->add_option("--time-limit", o->time_limit, "wall-clock limit per run [s] (overrides the sweep's time_limit; 0: none)")
       ->check(CLI::Range(0.0, 1e7));
   command->add_option("--only", o->only, "run only these run ids")->delimiter(',');
-  command->add_flag("--list", o->list, "check the sweep and list its runs (id and swept values) without running");
-  command->add_flag("--plot", o->plot, "draw the summary figures into the sweep folder (scripts/plot_sweep.py)");
+  command->add_flag("--list", o->list,
+                    "check the sweep and list its runs (id and swept values; with --shard, the slice's) without running");
+  command->add_flag("--plot", o->plot, "then draw the summary figures into the sweep folder (as `counterpoise plot --sweep DIR`)");
   commands->push_back({command, [o] { return RunSweepCommand(*o); }});
 
   auto w = std::make_shared<WorkerOptions>();

@@ -74,6 +74,19 @@ fs::path LockedFolderWith(const std::string& file, const std::string& content) {
 
 void Unlock(const fs::path& dir) { fs::permissions(dir, fs::perms::owner_all); }
 
+// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
+// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
+std::vector<std::string> TemporariesOf(const fs::path& dir, const std::string& name) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& item : fs::directory_iterator(dir, ec)) {
+    const std::string file = item.path().filename().string();
+    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
+    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
+  }
+  return found;
+}
+
 // --- run --------------------------------------------------------------------------------------
 
 TEST(BadInput, RunRefusesMalformedYamlNamingTheLine) {
@@ -233,7 +246,7 @@ TEST_F(EstimateBadInput, NeverReplacesAnOutputWithoutForce) {
   const auto forced = Estimate("--log " + In() + " --out " + Out() + " --force");
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_THAT(testing::ReadText(Out()), HasSubstr("t,mass,com_x,com_y,com_z,valid\n"));
-  EXPECT_FALSE(fs::exists(Out() + ".tmp"));
+  EXPECT_THAT(TemporariesOf(dir_, "out.csv"), ::testing::IsEmpty());
 }
 
 TEST_F(EstimateBadInput, NeverOverwritesItsOwnLog) {
@@ -418,11 +431,41 @@ TEST(BadInput, PluginThatIsAnEmptyFileOrAMissingFolder) {
                    R"(plugin .*empty\.so refused: dlopen failed: )");
   EXPECT_BAD_INPUT(testing::RunCommand("COUNTERPOISE_PLUGIN_PATH=" + (dir / "empty.so").string() + " " +
                                        COUNTERPOISE_CLI + " plugins"),
-                   "COUNTERPOISE_PLUGIN_PATH: .*empty\\.so: no such directory");
+                   "COUNTERPOISE_PLUGIN_PATH: .*empty\\.so: is not a directory: expected a directory of \\*\\.so "
+                   "plugins, found a regular file");
   EXPECT_BAD_INPUT(Cli("validate " + Experiment("plugins: " + (dir / "empty.so").string() + "\n" + testing::PendulumYaml())),
                    R"(exp\.yaml:1:10: plugins: expected a list, found ')");
   EXPECT_BAD_INPUT(Cli("validate " + Experiment("plugins: [missing.so]\n" + testing::PendulumYaml())),
                    R"(exp\.yaml:1:11: plugins\[0\]: plugin .*missing\.so refused: no such file)");
+}
+
+// Root reads any folder: as nobody (AsUnprivileged), a folder without permissions cannot be read,
+// and the message says so rather than "no such file".
+TEST(BadInput, PluginsInAFolderThatCannotBeRead) {
+  const fs::path locked = LockedFolderWith("good.so", testing::ReadText(std::string(COUNTERPOISE_TEST_PLUGIN_DIR) +
+                                                                       "/good_plugin.so"));
+  const auto listed = testing::RunCommand("COUNTERPOISE_PLUGIN_PATH=" + locked.string() + " " + AsUnprivileged("plugins"));
+  const fs::path shared = SharedDir("input");
+  testing::WriteText(shared / "exp.yaml", "plugins: [" + (locked / "good.so").string() + "]\n" + testing::PendulumYaml());
+  fs::permissions(shared / "exp.yaml", fs::perms::others_read, fs::perm_options::add);
+  const auto named = testing::RunCommand(AsUnprivileged("validate " + (shared / "exp.yaml").string()));
+  Unlock(locked);
+  EXPECT_EQ(listed.exit_code, 2) << listed.output;
+  EXPECT_THAT(listed.output, HasSubstr("COUNTERPOISE_PLUGIN_PATH: " + locked.string() + ": cannot be read: Permission denied"));
+  EXPECT_EQ(named.exit_code, 2) << named.output;
+  EXPECT_THAT(named.output, HasSubstr("plugin " + (locked / "good.so").string() + " refused: cannot be read: Permission denied"));
+  EXPECT_THAT(named.output, ::testing::Not(HasSubstr("no such file")));
+}
+
+TEST(BadInput, APluginFileThatCannotBeRead) {
+  const fs::path dir = SharedDir("plugins");
+  fs::copy_file(std::string(COUNTERPOISE_TEST_PLUGIN_DIR) + "/good_plugin.so", dir / "good.so");
+  fs::permissions(dir / "good.so", fs::perms::none);
+  testing::WriteText(dir / "exp.yaml", "plugins: [" + (dir / "good.so").string() + "]\n" + testing::PendulumYaml());
+  fs::permissions(dir / "exp.yaml", fs::perms::others_read, fs::perm_options::add);
+  const auto result = testing::RunCommand(AsUnprivileged("validate " + (dir / "exp.yaml").string()));
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("plugin " + (dir / "good.so").string() + " refused: cannot be read: Permission denied"));
 }
 
 }  // namespace

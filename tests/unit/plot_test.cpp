@@ -1,4 +1,5 @@
-// `counterpoise plot`: PNG files from real runs, and clear refusals of folders that are not runs.
+// `counterpoise plot`: PNG files from real runs and sweeps, and clear refusals of folders that are
+// not runs or not sweeps.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -162,6 +163,150 @@ TEST(Plot, AFailingScriptExitsOneWithItsMessage) {
                                          " plot " + dir.string());
   EXPECT_EQ(empty.exit_code, 2);
   EXPECT_THAT(empty.output, HasSubstr("COUNTERPOISE_SCRIPTS_DIR=" + dir.string() + ": expected a folder holding plot_run.py"));
+}
+
+// --- plot --sweep ---------------------------------------------------------------------------------
+
+bool PythonAvailable() {
+  static const bool available = testing::RunCommand("/usr/bin/python3 -c pass").exit_code == 0;
+  return available;
+}
+
+// A real sweep of four short pendulum runs (two push forces, two seeds) into dir/sweep.
+fs::path TinySweep(const fs::path& dir) {
+  testing::WriteText(dir / "sweep.yaml", "base: " + testing::SourcePath("experiments/examples/pendulum.yaml") +
+                                             "\nset:\n  duration: 1.2\n  plant.pendulum.push.start: 0.9\n"
+                                             "grid:\n  plant.pendulum.push.force: [0, 30]\nseeds: 2\n");
+  const auto sweep = Cli("sweep " + (dir / "sweep.yaml").string() + " --jobs 1 --out " + (dir / "sweep").string());
+  EXPECT_EQ(sweep.exit_code, 0) << sweep.output;
+  return dir / "sweep";
+}
+
+// A folder holding only a summary.csv with `text`.
+fs::path FolderWithSummary(const fs::path& dir, const std::string& text) {
+  fs::create_directories(dir);
+  testing::WriteText(dir / "summary.csv", text);
+  return dir;
+}
+
+bool HasPng(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() == ".png") return true;
+  }
+  return false;
+}
+
+TEST(PlotSweep, WritesAPngPerMetricOfARealSweep) {
+  SKIP_WITHOUT_MATPLOTLIB();
+  const auto dir = testing::FreshDir("plot");
+  const fs::path sweep = TinySweep(dir);
+  ASSERT_TRUE(fs::is_regular_file(sweep / "summary.csv"));
+  const auto plot = Cli("plot --sweep " + sweep.string() + " --dpi 60");
+  // The pendulum's metrics include the ZMP deviation (the humanoid's shifts it has not).
+  ExpectPngs(sweep, plot, {"sweep_zmp_deviation_max_m.png"});
+  EXPECT_THAT(Lines(plot.output), ::testing::Contains((sweep / "summary.md").string())) << plot.output;
+  const std::string table = testing::ReadText(sweep / "summary.md");
+  EXPECT_THAT(table, HasSubstr("**zmp_deviation_max_m**"));
+  EXPECT_THAT(table, HasSubstr("| runs | 0 | 30 |"));
+  EXPECT_THAT(table, HasSubstr("4 of 4 runs complete"));
+  // Every line printed is a file written.
+  for (const auto& line : Lines(plot.output)) EXPECT_TRUE(fs::is_regular_file(line)) << line;
+  // `sweep --plot` draws the same figures the same way.
+  fs::remove(sweep / "sweep_zmp_deviation_max_m.png");
+  const auto merged = Cli("sweep --merge " + sweep.string() + " --plot");
+  ExpectPngs(sweep, merged, {"sweep_zmp_deviation_max_m.png"});
+}
+
+TEST(PlotSweep, AMissingFolderOrAFileExitsTwo) {
+  const auto dir = testing::FreshDir("plot");
+  const auto missing = Cli("plot --sweep " + (dir / "nowhere").string());
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_THAT(missing.output, HasSubstr((dir / "nowhere").string() + ": no such folder; expected a sweep folder of `counterpoise sweep`"));
+  testing::WriteText(dir / "summary.csv", "run_id,status,error\n1,complete,\n");
+  const auto file = Cli("plot --sweep " + (dir / "summary.csv").string());
+  EXPECT_EQ(file.exit_code, 2) << file.output;
+  EXPECT_THAT(file.output, HasSubstr((dir / "summary.csv").string() + ": not a folder; expected a sweep folder"));
+}
+
+TEST(PlotSweep, AFolderWithoutASummaryExitsTwo) {
+  const auto dir = testing::FreshDir("plot");
+  fs::create_directories(dir / "run");
+  testing::WriteText(dir / "run/trace.csv", "t\n0\n");
+  const auto result = Cli("plot --sweep " + (dir / "run").string());
+  EXPECT_EQ(result.exit_code, 2) << result.output;
+  EXPECT_THAT(result.output, HasSubstr((dir / "run").string() + ": no summary.csv; expected a sweep folder"));
+  // A sweep folder that lost its summary: the message says how to rebuild it.
+  testing::WriteText(dir / "run/sweep.json", "{}");
+  const auto sweep = Cli("plot --sweep " + (dir / "run").string());
+  EXPECT_EQ(sweep.exit_code, 2) << sweep.output;
+  EXPECT_THAT(sweep.output, HasSubstr("`counterpoise sweep --merge " + (dir / "run").string() + "` rebuilds the summary"));
+}
+
+TEST(PlotSweep, AnEmptySummaryExitsTwo) {
+  const auto dir = testing::FreshDir("plot");
+  const fs::path empty = FolderWithSummary(dir / "empty", "");
+  const auto nothing = Cli("plot --sweep " + empty.string());
+  EXPECT_EQ(nothing.exit_code, 2) << nothing.output;
+  EXPECT_THAT(nothing.output, HasSubstr((empty / "summary.csv").string() + ": cannot be read, or empty"));
+  const fs::path header = FolderWithSummary(dir / "header", "run_id,plant.pendulum.push.force,status,error\n");
+  const auto no_runs = Cli("plot --sweep " + header.string());
+  EXPECT_EQ(no_runs.exit_code, 2) << no_runs.output;
+  EXPECT_THAT(no_runs.output, HasSubstr((header / "summary.csv").string() + ": a header but no runs; expected at least one row"));
+  const fs::path other = FolderWithSummary(dir / "other", "t,zmp_x\n0,0\n");
+  const auto wrong = Cli("plot --sweep " + other.string());
+  EXPECT_EQ(wrong.exit_code, 2) << wrong.output;
+  EXPECT_THAT(wrong.output, HasSubstr((other / "summary.csv").string() +
+                                      ": expected a header 'run_id,<swept columns>,status,error,<metrics>', found 't,zmp_x'"));
+  for (const auto& folder : {empty, header, other}) EXPECT_FALSE(HasPng(folder)) << folder;
+}
+
+TEST(PlotSweep, ASummaryWithNothingToPlotExitsTwo) {
+  if (!PythonAvailable()) GTEST_SKIP() << "no /usr/bin/python3";
+  const auto dir = testing::FreshDir("plot");
+  // Runs, but none complete: the script refuses it (exit code 2), and that is bad input.
+  const fs::path failed = FolderWithSummary(
+      dir / "failed", "run_id,plant.pendulum.push.force,status,error,outcome,zmp_deviation_max_m\n"
+                      "a1,0,failed,killed by signal 11,,\nb2,30,missing,,,\n");
+  const auto none_complete = Cli("plot --sweep " + failed.string());
+  EXPECT_EQ(none_complete.exit_code, 2) << none_complete.output;
+  EXPECT_THAT(none_complete.output, HasSubstr((failed / "summary.csv").string() +
+                                              ": expected a complete run with one of the metrics"));
+  EXPECT_THAT(none_complete.output, HasSubstr("found none (0 of 2 runs complete)"));
+  // Only seeds swept: no value to put on the x axis.
+  const fs::path seeds = FolderWithSummary(
+      dir / "seeds", "run_id,seed,status,error,outcome,zmp_deviation_max_m\na1,1,complete,,completed,0.01\n");
+  const auto no_axis = Cli("plot --sweep " + seeds.string());
+  EXPECT_EQ(no_axis.exit_code, 2) << no_axis.output;
+  EXPECT_THAT(no_axis.output, HasSubstr("expected a swept column of numbers to put on the x axis, found only seed"));
+  EXPECT_FALSE(HasPng(failed));
+  EXPECT_FALSE(HasPng(seeds));
+}
+
+TEST(PlotSweep, ARunFolderAndASweepTogetherOrNeitherExitTwo) {
+  const auto dir = testing::FreshDir("plot");
+  const auto both = Cli("plot " + dir.string() + " --sweep " + dir.string());
+  EXPECT_EQ(both.exit_code, 2) << both.output;
+  EXPECT_THAT(both.output, HasSubstr("excludes"));
+  const auto neither = Cli("plot");
+  EXPECT_EQ(neither.exit_code, 2) << neither.output;
+  EXPECT_THAT(neither.output, HasSubstr("plot: expected a result folder (RUN_DIR) or --sweep DIR, found neither"));
+}
+
+TEST(PlotSweep, AFailingScriptExitsOneWithItsMessage) {
+  if (!PythonAvailable()) GTEST_SKIP() << "no /usr/bin/python3";
+  const auto dir = testing::FreshDir("plot");
+  const fs::path sweep = FolderWithSummary(dir / "sweep", "run_id,plant.pendulum.push.force,status,error\na1,0,complete,\n");
+  fs::create_directories(dir / "scripts");
+  testing::WriteText(dir / "scripts/plot_sweep.py", "import sys\nsys.exit('plot_sweep.py: cannot draw this')\n");
+  const auto result = testing::RunCommand("COUNTERPOISE_SCRIPTS_DIR=" + (dir / "scripts").string() + " " +
+                                          COUNTERPOISE_CLI + " plot --sweep " + sweep.string());
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("plot_sweep.py failed (exit code 1)"));
+  EXPECT_THAT(result.output, HasSubstr("plot_sweep.py: cannot draw this"));
+  const auto empty = testing::RunCommand("COUNTERPOISE_SCRIPTS_DIR=" + sweep.string() + " " + COUNTERPOISE_CLI +
+                                         " plot --sweep " + sweep.string());
+  EXPECT_EQ(empty.exit_code, 2) << empty.output;
+  EXPECT_THAT(empty.output, HasSubstr("COUNTERPOISE_SCRIPTS_DIR=" + sweep.string() + ": expected a folder holding plot_sweep.py"));
 }
 
 }  // namespace

@@ -5,6 +5,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <stdlib.h>
+#include <sys/stat.h>
+
+#include <filesystem>
 
 #include "core/registry.h"
 #include "test_util.h"
@@ -46,6 +49,27 @@ TEST(PluginLoader, GoodPluginRegistersItsComponents) {
 TEST(PluginLoader, MissingFile) {
   EXPECT_THAT(LoadError("/nonexistent/libnothing.so"),
               ContainsRegex(R"(plugin /nonexistent/libnothing\.so refused: no such file)"));
+}
+
+// What is at the path is named; "no such file" only when nothing is. (A folder or file that cannot
+// be read needs a user other than root: tests/unit/bad_input_test.cpp runs those as nobody.)
+TEST(PluginLoader, APathThatIsNotAFileSaysWhatItIs) {
+  const auto dir = testing::FreshDir("plugins");
+  std::filesystem::create_symlink(dir / "gone.so", dir / "dangling.so");
+  EXPECT_THAT(LoadError((dir / "dangling.so").string()),
+              HasSubstr("dangling.so refused: no such file: it is a symbolic link to '" + (dir / "gone.so").string() +
+                        "', which does not exist"));
+  testing::WriteText(dir / "notes.txt", "a file, not a folder\n");
+  EXPECT_THAT(LoadError((dir / "notes.txt/plugin.so").string()),
+              HasSubstr("notes.txt/plugin.so refused: cannot be read: Not a directory (a part of the path is a file)"));
+  std::filesystem::create_directories(dir / "folder.so");
+  EXPECT_THAT(LoadError((dir / "folder.so").string()), HasSubstr("folder.so refused: it is a directory, not a shared library"));
+  ASSERT_EQ(mkfifo((dir / "pipe.so").c_str(), 0644), 0);
+  EXPECT_THAT(LoadError((dir / "pipe.so").string()),
+              HasSubstr("pipe.so refused: expected a shared library, found a named pipe"));
+  // A symbolic link to a library is followed: the library itself is then checked.
+  std::filesystem::create_symlink(Plugin("not_a_plugin"), dir / "link.so");
+  EXPECT_THAT(LoadError((dir / "link.so").string()), HasSubstr("link.so refused: it is not a Counterpoise plugin"));
 }
 
 TEST(PluginLoader, NotASharedLibrary) {
@@ -109,6 +133,37 @@ TEST(PluginLoader, DirectoriesFromTheEnvironment) {
     EXPECT_THAT(e.what(), HasSubstr("COUNTERPOISE_PLUGIN_PATH: /nonexistent/plugins: no such directory"));
   }
   unsetenv(kPluginPathVariable);
+}
+
+std::string EnvironmentError(const std::string& value) {
+  setenv(kPluginPathVariable, value.c_str(), 1);
+  std::string message = "no error";
+  try {
+    LoadPluginsFromEnvironment();
+  } catch (const InputError& e) {
+    message = e.what();
+  }
+  unsetenv(kPluginPathVariable);
+  return message;
+}
+
+TEST(PluginLoader, AnEntryOfThePluginPathThatIsNotAFolderSaysWhatItIs) {
+  const auto dir = testing::FreshDir("env");
+  testing::WriteText(dir / "plugin.so", "");
+  EXPECT_THAT(EnvironmentError((dir / "plugin.so").string()),
+              HasSubstr("COUNTERPOISE_PLUGIN_PATH: " + (dir / "plugin.so").string() +
+                        ": is not a directory: expected a directory of *.so plugins, found a regular file"));
+  std::filesystem::create_directory_symlink(dir / "gone", dir / "dangling");
+  EXPECT_THAT(EnvironmentError((dir / "dangling").string()),
+              HasSubstr((dir / "dangling").string() + ": no such directory: it is a symbolic link to '" +
+                        (dir / "gone").string() + "', which does not exist"));
+  EXPECT_THAT(EnvironmentError((dir / "plugin.so/sub").string()),
+              HasSubstr((dir / "plugin.so/sub").string() + ": cannot be read: Not a directory (a part of the path is a file)"));
+  // Every entry is checked, not only the first.
+  std::filesystem::create_directories(dir / "empty");
+  EXPECT_THAT(EnvironmentError((dir / "empty").string() + "::" + (dir / "missing").string()),
+              HasSubstr((dir / "missing").string() + ": no such directory (expected a directory of *.so plugins)"));
+  EXPECT_EQ(EnvironmentError((dir / "empty").string()), "no error");
 }
 
 TEST(Registry, UnknownTypeListsTheRegisteredOnes) {

@@ -4,9 +4,13 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
+#include "core/errors.h"
+#include "core/result_folder.h"
 #include "core/trace.h"
 #include "test_util.h"
 
@@ -14,6 +18,20 @@ namespace counterpoise {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+
+// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
+// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
+std::vector<std::string> TemporariesOf(const std::filesystem::path& dir, const std::string& name) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& item : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string file = item.path().filename().string();
+    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
+    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
+  }
+  return found;
+}
 
 ExperimentConfig Load(const std::filesystem::path& dir, const std::string& text,
                       const std::vector<std::string>& overrides = {}) {
@@ -33,7 +51,7 @@ TEST(Runner, WritesACompleteResultFolder) {
   EXPECT_EQ(summary.exit_code(), 0);
   for (const char* name : {"config.resolved.yaml", "manifest.json", "metrics.json", "trace.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
-    EXPECT_FALSE(std::filesystem::exists(dir / "out" / (std::string(name) + ".tmp"))) << name;
+    EXPECT_THAT(TemporariesOf(dir / "out", name), IsEmpty()) << name;
   }
   const auto manifest = ReadJson(dir / "out/manifest.json");
   EXPECT_EQ(manifest["status"], "complete");
@@ -158,8 +176,94 @@ TEST(Runner, AFailedRunSaysSoAndLeavesNoResultThatLooksValid) {
   EXPECT_THAT(manifest["error"].get<std::string>(), HasSubstr("controller lost its mind"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out/metrics.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out/trace.csv"));
-  EXPECT_FALSE(std::filesystem::exists(dir / "out/trace.csv.tmp"));
+  EXPECT_THAT(TemporariesOf(dir / "out", "trace.csv"), IsEmpty()) << "half-written streams are removed";
   EXPECT_TRUE(std::filesystem::exists(dir / "out/config.resolved.yaml"));
+}
+
+// --- atomic writes ------------------------------------------------------------------------------
+
+TEST(AtomicWrite, TheCheckForLeftoverTemporariesFindsEveryNaming) {
+  // Without this, the checks above could pass because they look for the wrong names.
+  const auto dir = testing::FreshDir("tmp");
+  for (const char* file : {"trace.csv", "metrics.json.tmp", "other.csv.tmp", "trace.csvx.tmp"}) {
+    testing::WriteText(dir / file, "x");
+  }
+  EXPECT_THAT(TemporariesOf(dir, "trace.csv"), IsEmpty());
+  testing::WriteText(TemporaryPathFor(dir / "trace.csv"), "half");
+  testing::WriteText(dir / "trace.csv.tmp", "half");
+  EXPECT_EQ(TemporariesOf(dir, "trace.csv").size(), 2u);
+}
+
+TEST(AtomicWrite, TemporaryNamesAreHiddenUniqueAndEndInTmp) {
+  const auto dir = testing::FreshDir("tmp");
+  const std::filesystem::path a = TemporaryPathFor(dir / "summary.csv");
+  const std::filesystem::path b = TemporaryPathFor(dir / "summary.csv");
+  EXPECT_NE(a, b) << "two writes in one process get two names";
+  EXPECT_EQ(a.parent_path(), dir) << "in the folder of the file, so that the rename is atomic";
+  EXPECT_EQ(a.extension(), ".tmp") << "what the cleanups of half-written files remove";
+  EXPECT_EQ(a.filename().string().rfind(".summary.csv.", 0), 0u) << a;
+  EXPECT_THAT(a.filename().string(), HasSubstr("." + std::to_string(getpid()) + "."));
+
+  // ResultFolder's streamed file keeps one temporary name until it is committed.
+  ResultFolder folder(dir / "out", false);
+  const std::filesystem::path streamed = folder.TemporaryPath("trace.csv");
+  EXPECT_EQ(folder.TemporaryPath("trace.csv"), streamed);
+  EXPECT_EQ(streamed.extension(), ".tmp");
+  testing::WriteText(streamed, "t\n0\n");
+  folder.Commit("trace.csv");
+  EXPECT_EQ(testing::ReadText(dir / "out/trace.csv"), "t\n0\n");
+  EXPECT_THAT(TemporariesOf(dir / "out", "trace.csv"), IsEmpty());
+}
+
+TEST(AtomicWrite, AFailedWriteLeavesNothing) {
+  const auto dir = testing::FreshDir("tmp");
+  EXPECT_THROW(WriteFileAtomically(dir / "missing/summary.csv", "x"), RunError);
+  // The rename fails (a folder is in the way): the temporary is removed, the folder kept.
+  std::filesystem::create_directories(dir / "summary.csv/inside");
+  EXPECT_THROW(WriteFileAtomically(dir / "summary.csv", "x"), RunError);
+  EXPECT_THAT(TemporariesOf(dir, "summary.csv"), IsEmpty());
+  EXPECT_TRUE(std::filesystem::is_directory(dir / "summary.csv/inside"));
+}
+
+// Processes replacing one file at once — the shards of a sweep rebuilding its summary — never
+// mix their contents nor fail on each other's temporary: each reader sees one whole version.
+TEST(AtomicWrite, ConcurrentWritersOfOneFileLeaveAWholeFile) {
+  const auto dir = testing::FreshDir("tmp");
+  const std::filesystem::path path = dir / "summary.csv";
+  constexpr int kWriters = 4, kWrites = 100;
+  const std::size_t size = 64 * 1024;
+  std::vector<pid_t> children;
+  for (int w = 0; w < kWriters; ++w) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      int code = 0;
+      try {
+        for (int i = 0; i < kWrites; ++i) WriteFileAtomically(path, std::string(size, static_cast<char>('a' + w)));
+      } catch (const std::exception&) {
+        code = 1;
+      }
+      _exit(code);
+    }
+    children.push_back(pid);
+  }
+  int failed = 0;
+  for (int i = 0; i < 4 * kWrites; ++i) {
+    const std::string text = testing::ReadText(path);
+    if (text.empty()) continue;  // not written yet
+    EXPECT_EQ(text.size(), size);
+    EXPECT_EQ(text.find_first_not_of(text[0]), std::string::npos) << "a file of mixed writers";
+  }
+  for (const pid_t pid : children) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) ++failed;
+  }
+  EXPECT_EQ(failed, 0) << "a writer failed (its temporary was renamed or truncated by another)";
+  const std::string last = testing::ReadText(path);
+  ASSERT_EQ(last.size(), size);
+  EXPECT_EQ(last.find_first_not_of(last[0]), std::string::npos);
+  EXPECT_THAT(TemporariesOf(dir, "summary.csv"), IsEmpty());
 }
 
 }  // namespace

@@ -89,6 +89,19 @@ std::vector<std::map<std::string, std::string>> ReadSummary(const fs::path& dir)
   return rows;
 }
 
+// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
+// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
+std::vector<std::string> TemporariesOf(const fs::path& dir, const std::string& name) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& item : fs::directory_iterator(dir, ec)) {
+    const std::string file = item.path().filename().string();
+    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
+    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
+  }
+  return found;
+}
+
 std::map<std::string, int> StatusCounts(const fs::path& dir) {
   std::map<std::string, int> counts;
   for (const auto& row : ReadSummary(dir)) ++counts[row.at("status")];
@@ -306,8 +319,23 @@ TEST(SweepFile, ComponentChecksRunBeforeAnything) {
 TEST(SweepShard, ParsesSlicesAndSlurmArrays) {
   EXPECT_EQ(ParseShard("2/5").index, 2);
   EXPECT_EQ(ParseShard("2/5").count, 5);
-  for (const char* bad : {"0/2", "3/2", "1/0", "1", "a/b", "1/2/3", "-1/2"}) {
-    EXPECT_THROW(ParseShard(bad), InputError) << bad;
+  // Each refusal names --shard, what was expected and what was found, and why.
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"0/2", "I = 0 (expected I >= 1)"},       {"3/2", "I = 3 > N = 2"},
+      {"1/0", "N = 0 (expected N >= 1)"},       {"0/0", "N = 0 (expected N >= 1)"},
+      {"1", "(not of the form I/N)"},           {"1/2/3", "(not of the form I/N)"},
+      {"a/b", "(I and N must be non-negative integers"}, {"-1/2", "(I and N must be non-negative integers"},
+      {"1/", "(I and N must be non-negative integers"},  {"", "(not of the form I/N)"},
+      {"1/1234567", "(I and N must be non-negative integers of at most 6 digits)"}};
+  for (const auto& [text, why] : bad) {
+    try {
+      ParseShard(text);
+      ADD_FAILURE() << "no InputError for --shard '" << text << "'";
+    } catch (const InputError& e) {
+      EXPECT_THAT(e.what(), HasSubstr("--shard: expected I/N, two integers with 1 <= I <= N (slice I of N, e.g. 2/8), "
+                                      "found '" + text + "'")) << text;
+      EXPECT_THAT(e.what(), HasSubstr(why)) << text;
+    }
   }
   const Shard s = ParseShard("2/3");
   EXPECT_FALSE(s.Contains(0));
@@ -326,11 +354,99 @@ TEST(SweepShard, ParsesSlicesAndSlurmArrays) {
   setenv("SLURM_ARRAY_TASK_STEP", "2", 1);  // --array=10-16:2
   setenv("SLURM_ARRAY_TASK_ID", "16", 1);
   EXPECT_EQ(ShardFromSlurmEnvironment()->index, 4);
-  setenv("SLURM_ARRAY_TASK_ID", "18", 1);
-  EXPECT_THROW(ShardFromSlurmEnvironment(), InputError);
+  auto slurm_error = [] {
+    try {
+      ShardFromSlurmEnvironment();
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no InputError");
+  };
+  setenv("SLURM_ARRAY_TASK_ID", "18", 1);  // past the end of 10-16:2
+  EXPECT_THAT(slurm_error(), ContainsRegex(R"(^--shard \(not given; taken from the Slurm job array's SLURM_ARRAY_TASK_\* )"
+                                           R"(variables\): expected a slice I/N with 1 <= I <= N, found 5/4: I = 5 > N = 4 )"));
+  EXPECT_THAT(slurm_error(), HasSubstr("SLURM_ARRAY_TASK_ID=18, SLURM_ARRAY_TASK_MIN=10, SLURM_ARRAY_TASK_STEP=2, "
+                                       "SLURM_ARRAY_TASK_COUNT=4"));
+  setenv("SLURM_ARRAY_TASK_ID", "13", 1);  // between two steps
+  EXPECT_THAT(slurm_error(), HasSubstr("expected a task id MIN + k * STEP, found SLURM_ARRAY_TASK_ID=13"));
+  setenv("SLURM_ARRAY_TASK_ID", "x12", 1);
+  EXPECT_THAT(slurm_error(), HasSubstr("SLURM_ARRAY_TASK_ID: expected a non-negative integer, found 'x12'"));
+  setenv("SLURM_ARRAY_TASK_ID", "99999999999999999999999", 1);
+  EXPECT_THAT(slurm_error(), HasSubstr("SLURM_ARRAY_TASK_ID: expected a non-negative integer, found '9999"));
+  setenv("SLURM_ARRAY_TASK_ID", "12", 1);
+  setenv("SLURM_ARRAY_TASK_COUNT", "0", 1);
+  EXPECT_THAT(slurm_error(), HasSubstr("N = 0 (expected N >= 1)"));
+  setenv("SLURM_ARRAY_TASK_COUNT", "4", 1);
   unsetenv("SLURM_ARRAY_TASK_MIN");
-  EXPECT_THROW(ShardFromSlurmEnvironment(), InputError);
+  EXPECT_THAT(slurm_error(), HasSubstr("expected SLURM_ARRAY_TASK_MIN to be set with SLURM_ARRAY_TASK_COUNT, found it unset"));
   for (const char* name : {"SLURM_ARRAY_TASK_COUNT", "SLURM_ARRAY_TASK_ID", "SLURM_ARRAY_TASK_STEP"}) unsetenv(name);
+}
+
+// Without a Slurm job array in the environment of the command, whatever the test runs in.
+const std::string kNoSlurm =
+    "env -u SLURM_ARRAY_TASK_COUNT -u SLURM_ARRAY_TASK_ID -u SLURM_ARRAY_TASK_MIN -u SLURM_ARRAY_TASK_STEP ";
+
+TEST(SweepShard, ABadShardExitsTwoWithAndWithoutList) {
+  const auto dir = testing::FreshDir("sweep");
+  const auto file = WriteSweep(dir, PendulumSweep("grid:\n  plant.pendulum.push.force: [0, 20, 40]\n"));
+  for (const char* shard : {"3/2", "0/2", "1/0", "a/b", "1/2/3", "-1/2"}) {
+    for (const std::string& mode : std::vector<std::string>{" --list", " --out " + (dir / "out").string()}) {
+      const auto result = testing::RunCommand(kNoSlurm + COUNTERPOISE_CLI + " sweep " + file.string() + " --shard=" +
+                                              shard + mode);
+      EXPECT_EQ(result.exit_code, 2) << shard << mode << ": " << result.output;
+      EXPECT_THAT(result.output, HasSubstr("counterpoise: error: --shard: expected I/N, two integers with 1 <= I <= N"))
+          << shard << mode;
+      EXPECT_THAT(result.output, HasSubstr(std::string("found '") + shard + "'")) << shard << mode;
+      EXPECT_THAT(result.output, ::testing::Not(HasSubstr("run_id"))) << "nothing listed";
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing written";
+  // A good slice lists its own runs: runs 2 of 1, 2, 3 for 2/2.
+  const auto all = testing::RunCommand(kNoSlurm + COUNTERPOISE_CLI + " sweep " + file.string() + " --list");
+  const auto slice = testing::RunCommand(kNoSlurm + COUNTERPOISE_CLI + " sweep " + file.string() + " --shard 2/2 --list");
+  ASSERT_EQ(all.exit_code, 0) << all.output;
+  ASSERT_EQ(slice.exit_code, 0) << slice.output;
+  EXPECT_THAT(all.output, HasSubstr("3 runs, all valid\n"));
+  EXPECT_THAT(slice.output, HasSubstr("3 runs, all valid; slice 2/2: 1 listed"));
+  const Sweep sweep = LoadSweep(file.string());
+  EXPECT_THAT(slice.output, HasSubstr(sweep.runs[1].id + "\t20"));
+  EXPECT_THAT(slice.output, ::testing::Not(HasSubstr(sweep.runs[0].id)));
+  EXPECT_THAT(all.output, HasSubstr(sweep.runs[0].id + "\t0"));
+}
+
+TEST(SweepShard, ABadSlurmArrayExitsTwoWithAndWithoutList) {
+  const auto dir = testing::FreshDir("sweep");
+  const auto file = WriteSweep(dir, PendulumSweep("grid:\n  plant.pendulum.push.force: [0, 20]\n"));
+  struct Case {
+    std::string variables, message;
+  };
+  const std::vector<Case> cases = {
+      {"SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_ID=5",
+       "expected a slice I/N with 1 <= I <= N, found 6/2: I = 6 > N = 2"},
+      {"SLURM_ARRAY_TASK_COUNT=0 SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_ID=0", "found 1/0: N = 0 (expected N >= 1)"},
+      {"SLURM_ARRAY_TASK_COUNT=two SLURM_ARRAY_TASK_MIN=0 SLURM_ARRAY_TASK_ID=0",
+       "SLURM_ARRAY_TASK_COUNT: expected a non-negative integer, found 'two'"},
+      {"SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=0", "expected SLURM_ARRAY_TASK_ID to be set"},
+      {"SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=3 SLURM_ARRAY_TASK_ID=1",
+       "expected a task id MIN + k * STEP, found SLURM_ARRAY_TASK_ID=1, SLURM_ARRAY_TASK_MIN=3"},
+  };
+  for (const auto& c : cases) {
+    for (const std::string& mode : std::vector<std::string>{" --list", " --out " + (dir / "out").string()}) {
+      const auto result = testing::RunCommand(kNoSlurm + c.variables + " " + COUNTERPOISE_CLI + " sweep " +
+                                              file.string() + mode);
+      EXPECT_EQ(result.exit_code, 2) << c.variables << mode << ": " << result.output;
+      EXPECT_THAT(result.output, HasSubstr("counterpoise: error: --shard (not given; taken from the Slurm job "
+                                           "array's SLURM_ARRAY_TASK_* variables): "))
+          << c.variables << mode;
+      EXPECT_THAT(result.output, HasSubstr(c.message)) << c.variables << mode;
+    }
+  }
+  EXPECT_FALSE(fs::exists(dir / "out")) << "nothing written";
+  // An explicit --shard is used instead of the environment, which is then not read.
+  const auto given = testing::RunCommand(kNoSlurm + "SLURM_ARRAY_TASK_COUNT=two " + COUNTERPOISE_CLI + " sweep " +
+                                         file.string() + " --shard 1/2 --list");
+  EXPECT_EQ(given.exit_code, 0) << given.output;
+  EXPECT_THAT(given.output, HasSubstr("slice 1/2: 1 listed"));
 }
 
 // --- running it ----------------------------------------------------------------------------------
@@ -391,7 +507,8 @@ TEST(SweepRun, ACrashingPluginIsRecordedFailedAndTheOthersComplete) {
       EXPECT_TRUE(row.at("outcome").empty());
       const auto manifest = nlohmann::json::parse(testing::ReadText(dir / "out/runs" / row.at("run_id") / "manifest.json"));
       EXPECT_EQ(manifest["status"], "failed");
-      EXPECT_FALSE(fs::exists(dir / "out/runs" / row.at("run_id") / "trace.csv.tmp")) << "half-written files are removed";
+      EXPECT_THAT(TemporariesOf(dir / "out/runs" / row.at("run_id"), "trace.csv"), ::testing::IsEmpty())
+          << "half-written files are removed";
       EXPECT_FALSE(fs::exists(dir / "out/runs" / row.at("run_id") / "metrics.json"));
     }
   }
@@ -429,6 +546,9 @@ TEST(SweepRun, ShardsMergedEqualTheWholeSweep) {
   EXPECT_EQ(StatusCounts(dir / "sharded"), (std::map<std::string, int>{{"complete", 3}, {"missing", 3}}));
   const auto second = Cli("sweep " + file.string() + " --jobs 2 --shard 2/2 --out " + out);
   ASSERT_EQ(second.exit_code, 0) << second.output;
+  // Both slices rebuilt the summary and the index through temporaries; none is left.
+  EXPECT_THAT(TemporariesOf(dir / "sharded", "summary.csv"), ::testing::IsEmpty());
+  EXPECT_THAT(TemporariesOf(dir / "sharded", "sweep.json"), ::testing::IsEmpty());
   fs::remove(dir / "sharded/summary.csv");
   const auto merged = Cli("sweep --merge " + out);
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
