@@ -13,6 +13,7 @@
 
 #include "core/config.h"
 #include "core/errors.h"
+#include "core/result_folder.h"
 #include "core/sensor_screen.h"
 
 namespace counterpoise {
@@ -184,29 +185,17 @@ WristLog ParseWristLog(std::istream& in, const std::string& path, bool need_moti
 }
 
 void WriteEstimates(const std::string& path, const std::vector<TimedEstimate>& estimates) {
-  // Written under a temporary name and renamed, so that a failed write never leaves half a file
-  // where an earlier one was.
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError(path + ": cannot be written");
-    out << "t,mass,com_x,com_y,com_z,valid\n";
-    for (const auto& e : estimates) {
-      out << detail::FormatDouble(e.t) << ',' << detail::FormatDouble(e.estimate.mass);
-      for (int i = 0; i < 3; ++i) out << ',' << detail::FormatDouble(e.estimate.com[i]);
-      out << ',' << (e.estimate.valid ? 1 : 0) << '\n';
-    }
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError(path + ": write failed");
-    }
+  std::ostringstream out;
+  out << "t,mass,com_x,com_y,com_z,valid\n";
+  for (const auto& e : estimates) {
+    out << detail::FormatDouble(e.t) << ',' << detail::FormatDouble(e.estimate.mass);
+    for (int i = 0; i < 3; ++i) out << ',' << detail::FormatDouble(e.estimate.com[i]);
+    out << ',' << (e.estimate.valid ? 1 : 0) << '\n';
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw InputError(path + ": cannot be written: " + ec.message());
+  try {
+    WriteFileAtomically(path, out.str());
+  } catch (const RunError& e) {
+    throw InputError(e.what());  // the --out the user named cannot be written
   }
 }
 

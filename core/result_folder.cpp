@@ -21,6 +21,8 @@ void SyncFile(const std::filesystem::path& path) {
   }
 }
 
+}  // namespace
+
 std::string HostName() {
   char buffer[256] = {};
   if (gethostname(buffer, sizeof(buffer) - 1) != 0 || buffer[0] == '\0') return "unknown-host";
@@ -30,8 +32,6 @@ std::string HostName() {
   }
   return buffer;
 }
-
-}  // namespace
 
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& path) {
   // The counter tells apart two writes of one file by two threads of one process.

@@ -38,6 +38,9 @@ class ResultFolder {
 /// It ends in ".tmp", which is what the cleanups of half-written files look for.
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
 
+/// This machine's name ('/' replaced by '_'), or "unknown-host".
+std::string HostName();
+
 /// Writes `content` to `path` atomically (a TemporaryPathFor file, fsync, rename; the temporary
 /// is removed when any step fails); throws RunError when it cannot.
 void WriteFileAtomically(const std::filesystem::path& path, const std::string& content);

@@ -62,12 +62,6 @@ std::string IsoTime(std::chrono::system_clock::time_point when) {
   return buffer;
 }
 
-std::string HostName() {
-  char buffer[256] = {};
-  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
-  return buffer;
-}
-
 const std::vector<std::string> kWristColumns = {
     "t",  "fx", "fy", "fz", "tx", "ty", "tz", "gx",  "gy",  "gz",
     "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};

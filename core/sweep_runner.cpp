@@ -54,12 +54,6 @@ std::optional<nlohmann::json> ReadJson(const fs::path& path) {
   }
 }
 
-std::string HostName() {
-  char buffer[256] = {};
-  if (gethostname(buffer, sizeof(buffer) - 1) != 0) return "unknown";
-  return buffer;
-}
-
 std::string IsoTime() {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};

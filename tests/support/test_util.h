@@ -98,6 +98,19 @@ inline CommandResult RunCommand(const std::string& command) {
   return result;
 }
 
+// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
+// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
+inline std::vector<std::string> TemporariesOf(const std::filesystem::path& dir, const std::string& name) {
+  std::vector<std::string> found;
+  std::error_code ec;
+  for (const auto& item : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string file = item.path().filename().string();
+    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
+    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
+  }
+  return found;
+}
+
 inline std::string SourcePath(const std::string& relative) {
   return std::string(COUNTERPOISE_SOURCE_DIR) + "/" + relative;
 }

@@ -74,19 +74,6 @@ fs::path LockedFolderWith(const std::string& file, const std::string& content) {
 
 void Unlock(const fs::path& dir) { fs::permissions(dir, fs::perms::owner_all); }
 
-// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
-// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
-std::vector<std::string> TemporariesOf(const fs::path& dir, const std::string& name) {
-  std::vector<std::string> found;
-  std::error_code ec;
-  for (const auto& item : fs::directory_iterator(dir, ec)) {
-    const std::string file = item.path().filename().string();
-    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
-    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
-  }
-  return found;
-}
-
 // --- run --------------------------------------------------------------------------------------
 
 TEST(BadInput, RunRefusesMalformedYamlNamingTheLine) {
@@ -246,7 +233,7 @@ TEST_F(EstimateBadInput, NeverReplacesAnOutputWithoutForce) {
   const auto forced = Estimate("--log " + In() + " --out " + Out() + " --force");
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
   EXPECT_THAT(testing::ReadText(Out()), HasSubstr("t,mass,com_x,com_y,com_z,valid\n"));
-  EXPECT_THAT(TemporariesOf(dir_, "out.csv"), ::testing::IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir_, "out.csv"), ::testing::IsEmpty());
 }
 
 TEST_F(EstimateBadInput, NeverOverwritesItsOwnLog) {

@@ -20,19 +20,6 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 
-// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
-// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
-std::vector<std::string> TemporariesOf(const std::filesystem::path& dir, const std::string& name) {
-  std::vector<std::string> found;
-  std::error_code ec;
-  for (const auto& item : std::filesystem::directory_iterator(dir, ec)) {
-    const std::string file = item.path().filename().string();
-    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
-    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
-  }
-  return found;
-}
-
 ExperimentConfig Load(const std::filesystem::path& dir, const std::string& text,
                       const std::vector<std::string>& overrides = {}) {
   testing::WriteText(dir / "exp.yaml", text);
@@ -51,7 +38,7 @@ TEST(Runner, WritesACompleteResultFolder) {
   EXPECT_EQ(summary.exit_code(), 0);
   for (const char* name : {"config.resolved.yaml", "manifest.json", "metrics.json", "trace.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / "out" / name)) << name;
-    EXPECT_THAT(TemporariesOf(dir / "out", name), IsEmpty()) << name;
+    EXPECT_THAT(testing::TemporariesOf(dir / "out", name), IsEmpty()) << name;
   }
   const auto manifest = ReadJson(dir / "out/manifest.json");
   EXPECT_EQ(manifest["status"], "complete");
@@ -176,7 +163,7 @@ TEST(Runner, AFailedRunSaysSoAndLeavesNoResultThatLooksValid) {
   EXPECT_THAT(manifest["error"].get<std::string>(), HasSubstr("controller lost its mind"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out/metrics.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out/trace.csv"));
-  EXPECT_THAT(TemporariesOf(dir / "out", "trace.csv"), IsEmpty()) << "half-written streams are removed";
+  EXPECT_THAT(testing::TemporariesOf(dir / "out", "trace.csv"), IsEmpty()) << "half-written streams are removed";
   EXPECT_TRUE(std::filesystem::exists(dir / "out/config.resolved.yaml"));
 }
 
@@ -188,10 +175,10 @@ TEST(AtomicWrite, TheCheckForLeftoverTemporariesFindsEveryNaming) {
   for (const char* file : {"trace.csv", "metrics.json.tmp", "other.csv.tmp", "trace.csvx.tmp"}) {
     testing::WriteText(dir / file, "x");
   }
-  EXPECT_THAT(TemporariesOf(dir, "trace.csv"), IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir, "trace.csv"), IsEmpty());
   testing::WriteText(TemporaryPathFor(dir / "trace.csv"), "half");
   testing::WriteText(dir / "trace.csv.tmp", "half");
-  EXPECT_EQ(TemporariesOf(dir, "trace.csv").size(), 2u);
+  EXPECT_EQ(testing::TemporariesOf(dir, "trace.csv").size(), 2u);
 }
 
 TEST(AtomicWrite, TemporaryNamesAreHiddenUniqueAndEndInTmp) {
@@ -212,7 +199,7 @@ TEST(AtomicWrite, TemporaryNamesAreHiddenUniqueAndEndInTmp) {
   testing::WriteText(streamed, "t\n0\n");
   folder.Commit("trace.csv");
   EXPECT_EQ(testing::ReadText(dir / "out/trace.csv"), "t\n0\n");
-  EXPECT_THAT(TemporariesOf(dir / "out", "trace.csv"), IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir / "out", "trace.csv"), IsEmpty());
 }
 
 TEST(AtomicWrite, AFailedWriteLeavesNothing) {
@@ -221,7 +208,7 @@ TEST(AtomicWrite, AFailedWriteLeavesNothing) {
   // The rename fails (a folder is in the way): the temporary is removed, the folder kept.
   std::filesystem::create_directories(dir / "summary.csv/inside");
   EXPECT_THROW(WriteFileAtomically(dir / "summary.csv", "x"), RunError);
-  EXPECT_THAT(TemporariesOf(dir, "summary.csv"), IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir, "summary.csv"), IsEmpty());
   EXPECT_TRUE(std::filesystem::is_directory(dir / "summary.csv/inside"));
 }
 
@@ -263,7 +250,7 @@ TEST(AtomicWrite, ConcurrentWritersOfOneFileLeaveAWholeFile) {
   const std::string last = testing::ReadText(path);
   ASSERT_EQ(last.size(), size);
   EXPECT_EQ(last.find_first_not_of(last[0]), std::string::npos);
-  EXPECT_THAT(TemporariesOf(dir, "summary.csv"), IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir, "summary.csv"), IsEmpty());
 }
 
 }  // namespace

@@ -89,19 +89,6 @@ std::vector<std::map<std::string, std::string>> ReadSummary(const fs::path& dir)
   return rows;
 }
 
-// The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
-// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
-std::vector<std::string> TemporariesOf(const fs::path& dir, const std::string& name) {
-  std::vector<std::string> found;
-  std::error_code ec;
-  for (const auto& item : fs::directory_iterator(dir, ec)) {
-    const std::string file = item.path().filename().string();
-    const bool tmp = file.size() > 4 && file.compare(file.size() - 4, 4, ".tmp") == 0;
-    if (tmp && (file.rfind(name + ".", 0) == 0 || file.rfind("." + name + ".", 0) == 0)) found.push_back(file);
-  }
-  return found;
-}
-
 std::map<std::string, int> StatusCounts(const fs::path& dir) {
   std::map<std::string, int> counts;
   for (const auto& row : ReadSummary(dir)) ++counts[row.at("status")];
@@ -507,7 +494,7 @@ TEST(SweepRun, ACrashingPluginIsRecordedFailedAndTheOthersComplete) {
       EXPECT_TRUE(row.at("outcome").empty());
       const auto manifest = nlohmann::json::parse(testing::ReadText(dir / "out/runs" / row.at("run_id") / "manifest.json"));
       EXPECT_EQ(manifest["status"], "failed");
-      EXPECT_THAT(TemporariesOf(dir / "out/runs" / row.at("run_id"), "trace.csv"), ::testing::IsEmpty())
+      EXPECT_THAT(testing::TemporariesOf(dir / "out/runs" / row.at("run_id"), "trace.csv"), ::testing::IsEmpty())
           << "half-written files are removed";
       EXPECT_FALSE(fs::exists(dir / "out/runs" / row.at("run_id") / "metrics.json"));
     }
@@ -547,8 +534,8 @@ TEST(SweepRun, ShardsMergedEqualTheWholeSweep) {
   const auto second = Cli("sweep " + file.string() + " --jobs 2 --shard 2/2 --out " + out);
   ASSERT_EQ(second.exit_code, 0) << second.output;
   // Both slices rebuilt the summary and the index through temporaries; none is left.
-  EXPECT_THAT(TemporariesOf(dir / "sharded", "summary.csv"), ::testing::IsEmpty());
-  EXPECT_THAT(TemporariesOf(dir / "sharded", "sweep.json"), ::testing::IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir / "sharded", "summary.csv"), ::testing::IsEmpty());
+  EXPECT_THAT(testing::TemporariesOf(dir / "sharded", "sweep.json"), ::testing::IsEmpty());
   fs::remove(dir / "sharded/summary.csv");
   const auto merged = Cli("sweep --merge " + out);
   ASSERT_EQ(merged.exit_code, 0) << merged.output;
