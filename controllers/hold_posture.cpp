@@ -131,9 +131,12 @@ class HoldPosture final : public BalanceController {
     return state;
   }
 
-  JointCommand Update(const ControllerInput& input, ComponentState& state) const override {
+  void Update(const ControllerInput& input, ComponentState& state, JointCommand* command) const override {
     JointCommand& cmd = state.As<State>().command;
-    if (sinusoids_.empty() && trajectory_.t.empty()) return cmd;
+    if (sinusoids_.empty() && trajectory_.t.empty()) {
+      *command = cmd;
+      return;
+    }
     const double t = input.sensors.t;
     cmd.q = initial_q_;
     cmd.qd.setZero();
@@ -162,7 +165,7 @@ class HoldPosture final : public BalanceController {
         if (tt.size() > 1 && t > tt.front() && t < tt.back()) cmd.qd[trajectory_.joints[c]] += (hi - lo) / span;
       }
     }
-    return cmd;
+    *command = cmd;
   }
 
  private:

@@ -25,7 +25,9 @@ class BalanceController {
 
   virtual std::unique_ptr<ComponentState> AllocateState(const SensorSnapshot& first) const = 0;
 
-  virtual JointCommand Update(const ControllerInput& input, ComponentState& state) const = 0;
+  /// Writes this tick's servo targets into `command`, whose q and qd the host sized to the plant's
+  /// joints before the first tick: assigning them allocates nothing, so neither does a tick.
+  virtual void Update(const ControllerInput& input, ComponentState& state, JointCommand* command) const = 0;
 
   virtual bool needs_ground_truth() const { return false; }
 

@@ -213,6 +213,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(sensors);
     std::vector<double> row, wrist_row;
     PayloadEstimate estimate;
+    JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
     auto last_progress = wall_start;
 
     for (long k = 0; k <= ticks && status.ok(); ++k) {
@@ -236,8 +237,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
           break;
         }
       }
-      const JointCommand command =
-          c.controller->Update(ControllerInput{sensors, estimate, oracle}, *controller_state);
+      c.controller->Update(ControllerInput{sensors, estimate, oracle}, *controller_state, &command);
       if (const std::string bad = FirstNonFinite(command, info); !bad.empty()) {
         status = {Outcome::kNumericalFailure, t, "non-finite " + bad + " from controller " +
                                                      config.controller.type};

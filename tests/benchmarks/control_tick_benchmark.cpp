@@ -5,8 +5,7 @@
 // Fig. 6 controller while it holds a 1 kg object (loaded from 0.1 s to 0.2 s) (the virtual link of eq. 8–9 present), replayed
 // in a loop with time running on. The plant is not in the loop. Target: median ≤ 50 µs with
 // static_wrench and MECoM, no heap allocation inside the tick: the counter allocs_per_tick counts
-// every malloc (allocation_counter.h); 2 of them are the two vectors of the JointCommand that
-// BalanceController::Update returns by value.
+// every malloc (allocation_counter.h): 0 expected, the command written into one the host sized.
 // BM_CeresInertialPerTick: ceres_inertial's update alone over the same snapshots, at its own solve
 // rate (100 Hz by default, so one tick in ten solves): its mean cost per tick.
 // BM_PendulumControlTick: the example experiment's whole tick, plant included.
@@ -47,13 +46,15 @@ Recorded Record(const std::string& resolver, const std::string& estimator, int t
   r.estimator_state = r.c.estimator->AllocateState();
   r.controller_state = r.c.controller->AllocateState(s);
   const double dt = 1.0 / config.control_rate;
+  JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
   for (int k = 0; k <= ticks; ++k) {
     if (k > 0) {
       if (!sim->AdvanceTo(k * dt).ok()) throw std::runtime_error("the plant failed while recording");
       s = sim->Sense();
     }
     const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
-    sim->Command(r.c.controller->Update({s, e, nullptr}, *r.controller_state));
+    r.c.controller->Update({s, e, nullptr}, *r.controller_state, &command);
+    sim->Command(command);
     if (k > ticks - keep) r.snapshots.push_back(s);
     r.t = s.t;
   }
@@ -82,11 +83,13 @@ SensorSnapshot& Next(Recorded& r, std::size_t* k) {
 void BM_HumanoidControlTick(benchmark::State& bench, const std::string& resolver, const std::string& estimator) {
   Recorded& r = Recording(resolver, estimator);
   std::size_t k = 0;
+  const Eigen::Index n = r.snapshots.front().joints.q.size();
+  JointCommand cmd{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   AllocationCounter counter;
   for (auto _ : bench) {
     const SensorSnapshot& s = Next(r, &k);
     const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
-    const JointCommand cmd = r.c.controller->Update({s, e, nullptr}, *r.controller_state);
+    r.c.controller->Update({s, e, nullptr}, *r.controller_state, &cmd);
     benchmark::DoNotOptimize(cmd.q.data());
   }
   counter.Stop();
@@ -122,6 +125,7 @@ void BM_PendulumControlTick(benchmark::State& bench) {
   SensorSnapshot sensors = sim->Sense();
   auto estimator_state = c.estimator->AllocateState();
   auto controller_state = c.controller->AllocateState(sensors);
+  JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
   const double dt = 1.0 / config.control_rate;
   double t = 0.0;
   for (auto _ : bench) {
@@ -136,7 +140,7 @@ void BM_PendulumControlTick(benchmark::State& bench) {
     if (!sensors.wrists.empty()) {
       estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), nullptr}, *estimator_state);
     }
-    const JointCommand command = c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state);
+    c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state, &command);
     sim->Command(command);
     benchmark::DoNotOptimize(command.q.data());
   }

@@ -23,11 +23,13 @@ void BM_HumanoidStanding20s(benchmark::State& bench) {
     auto sim = c.plant->Start(RandomStreams(1));
     SensorSnapshot s = sim->Sense();
     auto state = c.controller->AllocateState(s);
+    JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
     const auto start = std::chrono::steady_clock::now();
     for (int k = 1; k <= 20000; ++k) {
       if (!sim->AdvanceTo(k * 1e-3).ok()) bench.SkipWithError("the robot fell");
       s = sim->Sense();
-      sim->Command(c.controller->Update({s, PayloadEstimate{}, nullptr}, *state));
+      c.controller->Update({s, PayloadEstimate{}, nullptr}, *state, &command);
+      sim->Command(command);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     bench.counters["real_time_factor"] = 20.0 / wall;
@@ -82,17 +84,19 @@ void BM_ControlTick(benchmark::State& bench, const std::string& resolver, const 
   auto sim = c.plant->Start(RandomStreams(1));
   SensorSnapshot s = sim->Sense();
   auto controller_state = c.controller->AllocateState(s);
+  JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
   auto estimator_state = c.estimator->AllocateState();
   for (int k = 1; k <= 20; ++k) {
     sim->AdvanceTo(k * 1e-3);
     s = sim->Sense();
-    sim->Command(c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state));
+    c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state, &command);
+      sim->Command(command);
   }
   for (auto _ : bench) {
     s.t += 1e-3;
     const PayloadEstimate e = c.estimator->Update({s.wrists.front(), nullptr}, *estimator_state);
-    const JointCommand cmd = c.controller->Update({s, e, nullptr}, *controller_state);
-    benchmark::DoNotOptimize(cmd.q.data());
+    c.controller->Update({s, e, nullptr}, *controller_state, &command);
+    benchmark::DoNotOptimize(command.q.data());
   }
 }
 BENCHMARK_CAPTURE(BM_ControlTick, mecom_static_wrench, std::string("mecom"), std::string("static_wrench"))

@@ -26,8 +26,8 @@ class CrashingController final : public counterpoise::BalanceController {
   std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::SensorSnapshot&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
-  counterpoise::JointCommand Update(const counterpoise::ControllerInput& input,
-                                    counterpoise::ComponentState&) const override {
+  void Update(const counterpoise::ControllerInput& input, counterpoise::ComponentState&,
+              counterpoise::JointCommand* command) const override {
     if (input.sensors.t >= config_.crash_at) {
       if (config_.how == "abort") std::abort();
       if (config_.how == "hang") {
@@ -37,7 +37,8 @@ class CrashingController final : public counterpoise::BalanceController {
       *nowhere = 1;        // the real thing: a write through a null pointer
       std::raise(SIGSEGV);  // should the write somehow not fault
     }
-    return {q_, Eigen::VectorXd::Zero(q_.size())};
+    command->q = q_;
+    command->qd.setZero();
   }
 
  private:

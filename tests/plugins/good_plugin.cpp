@@ -49,10 +49,11 @@ class ThrowingController final : public counterpoise::BalanceController {
   std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::SensorSnapshot&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
-  counterpoise::JointCommand Update(const counterpoise::ControllerInput& input,
-                                    counterpoise::ComponentState&) const override {
+  void Update(const counterpoise::ControllerInput& input, counterpoise::ComponentState&,
+              counterpoise::JointCommand* command) const override {
     if (input.sensors.t >= throw_at_) throw std::runtime_error("controller lost its mind");
-    return {q_, Eigen::VectorXd::Zero(q_.size())};
+    command->q = q_;
+    command->qd.setZero();
   }
 
  private:

@@ -43,11 +43,11 @@ class NanController final : public counterpoise::BalanceController {
   std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::SensorSnapshot&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
-  counterpoise::JointCommand Update(const counterpoise::ControllerInput& input,
-                                    counterpoise::ComponentState&) const override {
-    counterpoise::JointCommand command{q0_, Eigen::VectorXd::Zero(q0_.size())};
-    if (input.sensors.t >= config_.from) command.qd[q0_.size() - 1] = std::nan("");
-    return command;
+  void Update(const counterpoise::ControllerInput& input, counterpoise::ComponentState&,
+              counterpoise::JointCommand* command) const override {
+    command->q = q0_;
+    command->qd.setZero();
+    if (input.sensors.t >= config_.from) command->qd[q0_.size() - 1] = std::nan("");
   }
 
  private:

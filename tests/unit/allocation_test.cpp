@@ -85,9 +85,8 @@ TEST(Allocation, RobotModelUpdateAllocatesNothing) {
 // A real run of the default model: the plant advances and senses outside the count (its own
 // business), the estimator and the controller are counted over every tick after the first, while
 // the controller starts, the references are taken, a 1 kg object is loaded and the estimate
-// becomes valid (the virtual link of eq. 8–9 appears mid-count). BalanceController::Update returns
-// its JointCommand by value — two vectors of n joints, the interface's and not the controller's —
-// so every allocation counted inside it must be one of those two, and nothing else.
+// becomes valid (the virtual link of eq. 8–9 appears mid-count). BalanceController::Update writes
+// into a command the host sized once, so nothing at all may be allocated.
 void CheckTick(const std::string& resolver, const std::vector<std::string>& more = {}) {
   std::vector<std::string> overrides = {
       "controller.com_zmp.resolver=" + resolver, "controller.com_zmp.start_time=0.02",
@@ -103,8 +102,8 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   SensorSnapshot sensors = sim->Sense();
   auto estimator_state = c.estimator->AllocateState();
   auto controller_state = c.controller->AllocateState(sensors);
-  const long n = static_cast<long>(sensors.joints.q.size());
-  const std::size_t command_bytes = static_cast<std::size_t>(n) * sizeof(double);
+  const Eigen::Index n = sensors.joints.q.size();
+  JointCommand command{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
   long estimator_allocations = 0, controller_allocations = 0, ticks = 0, valid = 0;
   std::string unexpected;
   for (int k = 0; k <= 200; ++k) {
@@ -123,20 +122,13 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
         if (counter.count() > 0) unexpected += "\n  tick " + std::to_string(k) + ", static_wrench: " + Sizes(counter);
       }
     }
-    JointCommand command;
     {
       AllocationCounter counter;
-      command = c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state);
+      c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state, &command);
       counter.Stop();
       if (count) {
         controller_allocations += counter.count();
-        bool only_command = counter.count() == 2;
-        for (int i = 0; i < std::min<long>(counter.count(), AllocationCounter::kSizesKept); ++i) {
-          only_command = only_command && counter.size(i) == command_bytes;
-        }
-        if (!only_command) {
-          unexpected += "\n  tick " + std::to_string(k) + ", com_zmp: " + Sizes(counter);
-        }
+        if (counter.count() > 0) unexpected += "\n  tick " + std::to_string(k) + ", com_zmp: " + Sizes(counter);
       }
     }
     if (count) ++ticks;
@@ -145,17 +137,16 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   }
   EXPECT_GT(valid, 50) << "the object was never estimated: the augmentation path went untested";
   EXPECT_EQ(estimator_allocations, 0) << resolver << ": static_wrench allocated" << unexpected;
-  EXPECT_EQ(controller_allocations, 2 * ticks)
-      << resolver << ": com_zmp allocated more than the returned command (2 × " << command_bytes
-      << " bytes a tick); allocation sizes [bytes] per tick:" << unexpected;
+  EXPECT_EQ(controller_allocations, 0) << resolver << ": com_zmp allocated over " << ticks
+                                       << " ticks; allocation sizes [bytes] per tick:" << unexpected;
 }
 
-TEST(Allocation, MecomTickAllocatesNothingButTheReturnedCommand) {
+TEST(Allocation, MecomTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("mecom");
 }
 
-TEST(Allocation, WholeBodyTickAllocatesNothingButTheReturnedCommand) {
+TEST(Allocation, WholeBodyTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("whole_body");
 }

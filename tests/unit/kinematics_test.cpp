@@ -325,10 +325,13 @@ TEST(Kinematics, ComMatchesTheSimbodyPlant) {
     KinematicData data(km), rooted(km);
     auto sim = c.plant->Start(RandomStreams(1));
     auto controller_state = c.controller->AllocateState(sim->Sense());
+    const Eigen::Index n = static_cast<Eigen::Index>(c.plant->info().joint_names.size());
+    JointCommand command{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
     for (double t = 0.001; t < 0.3; t += 0.001) {
       ASSERT_TRUE(sim->AdvanceTo(t).ok());
       const SensorSnapshot s = sim->Sense();
-      sim->Command(c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state));
+      c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state, &command);
+      sim->Command(command);
     }
     const SensorSnapshot s = sim->Sense();
     const GroundTruth truth = sim->Truth();
