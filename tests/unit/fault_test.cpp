@@ -301,7 +301,7 @@ TEST(Faults, CeresInertialRidesOutABumpOnTheBasket) {
 // then after estimate_timeout gives augmentation up, and takes it up again when the sensor is back.
 TEST(Faults, ASaturatedSensorInvalidatesTheEstimateAndTheControllerFallsBack) {
   const FaultRun run = RunYaml(HumanoidYaml("static_wrench",
-                                        "{saturation: [{sensor: wrist_right.force, start: 3, duration: 2.5, range: 25}]}", 8.0),
+                                        "{saturation: [{sensor: wrist_right.force, start: 3, duration: 2.5, range: 15}]}", 8.0),
                            "saturation");
   EXPECT_EQ(run.summary.outcome, Outcome::kCompleted) << run.summary.message;
   EXPECT_EQ(run.metrics["wrist_samples_saturated"].get<int>(), 2500);
