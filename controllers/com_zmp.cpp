@@ -2,8 +2,13 @@
 // resolver turns it into joint velocities of the whole body — the MECoM resolution (eq. 3–4,
 // Choi, Kim, Oh, You, IEEE T-RO 23(6), 2007) or, for ablation, a plain whole-body damped
 // pseudo-inverse. With augmentation (eq. 8–9) the estimated object joins the hand as a point
-// mass, so the model CoM is the CoM of robot and object, and the references never change.
+// mass, so the model CoM is the CoM of robot and object, and the references never change. A
+// change of the estimate is partly fed forward (eq. 5 alone takes a load back only at the rate
+// K_G − K_z), with the acceleration bounded by a ZMP budget; without a valid estimate for
+// estimate_timeout, augmentation falls back to none until one returns.
 // Derivation in the code's notation: docs/mecom.md.
+#include <spdlog/spdlog.h>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -38,6 +43,9 @@ struct ComZmpConfig {
   std::string reference = "fixed";
   double k_shift = 0.5;
   double augmentation_time_constant = 0.0;
+  double augmentation_feedforward = 0.3;
+  double feedforward_zmp_budget = 0.005;
+  double estimate_timeout = 1.0;
 
   template <class A>
   void Visit(A& a) {
@@ -52,6 +60,16 @@ struct ComZmpConfig {
     a("augmentation_time_constant", augmentation_time_constant,
       Doc("the augmented mass follows the estimate through a first-order lag this long, so a "
           "jump of the estimate does not jolt the body (0: none) [s]").Min(0));
+    a("augmentation_feedforward", augmentation_feedforward,
+      Doc("share of the horizontal CoM shift a change of the estimate causes that the body takes back "
+          "by itself, as fast as feedforward_zmp_budget allows, on top of eq. 5 (0: eq. 5 alone; "
+          "docs/mecom.md)").Min(0).Max(1));
+    a("feedforward_zmp_budget", feedforward_zmp_budget,
+      Doc("the feed-forward accelerates the body no harder than would move the ZMP this far "
+          "(linear inverted pendulum: acceleration / ω²), however fast the estimate changes [m]").Greater(0));
+    a("estimate_timeout", estimate_timeout,
+      Doc("after this long without a valid estimate (having had one), augmentation falls back to none "
+          "until a valid estimate returns [s]").Min(0));
     a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
     a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
     a("cartesian_arms", cartesian_arms,
@@ -247,6 +265,15 @@ class ComZmpController final : public BalanceController {
     int samples = 0;
     bool started = false;
     PayloadEstimate held;  // last valid estimate
+    double invalid_since = -1.0;  // first tick of the current run of invalid estimates; -1: valid
+    bool fallback = false;        // estimate_timeout passed: augmentation is off
+    // Feed-forward of estimate changes (augmentation_feedforward): the shift of the model CoM the
+    // body has yet to take back, and the estimate it was last measured against.
+    Eigen::Vector2d ff_pending = Eigen::Vector2d::Zero();
+    Eigen::Vector2d ff_velocity = Eigen::Vector2d::Zero();
+    double ff_mass = 0.0;
+    Eigen::Vector3d ff_com = Eigen::Vector3d::Zero();
+    bool ff_has = false;
     Eigen::Vector3d com = Eigen::Vector3d::Zero();
     Eigen::Vector2d shift = Eigen::Vector2d::Zero();
     int saturated = 0;
@@ -266,7 +293,7 @@ class ComZmpController final : public BalanceController {
     return state;
   }
 
-  JointCommand Update(const ControllerInput& input, ComponentState& base_state) const override {
+  void Update(const ControllerInput& input, ComponentState& base_state, JointCommand* command) const override {
     State& st = base_state.As<State>();
     const SensorSnapshot& s = input.sensors;
     const double dt = st.anchored ? s.t - last_t(st) : 0.0;
@@ -280,7 +307,9 @@ class ComZmpController final : public BalanceController {
         if (s.zmp.valid) st.zmp_sum += s.zmp.position;
         ++st.samples;
       }
-      return {st.q_cmd, Eigen::VectorXd::Zero(st.q_cmd.size())};
+      command->q = st.q_cmd;
+      command->qd.setZero();
+      return;
     }
     if (!st.started) {
       st.started = true;
@@ -306,6 +335,22 @@ class ComZmpController final : public BalanceController {
     Eigen::Vector3d com_velocity;
     com_velocity.head<2>() = config_.k_com * (com_ref - st.com.head<2>()) - config_.k_zmp * (st.zmp_ref - zmp);
     com_velocity.z() = config_.k_height * (st.com_ref.z() - st.com.z());
+    // The feed-forward of estimate changes: the body takes back what is pending as fast as the
+    // ZMP budget allows — the quickest approach with the acceleration bounded, braking so as to
+    // arrive at rest — and eq. 5 corrects the rest.
+    if (dt > 0) {
+      // ω² = g / CoM height above the support foot.
+      const double omega2 = info_.gravity / std::max(0.1, st.com_ref.z() - st.foot_anchor.z());
+      const double a_max = config_.feedforward_zmp_budget * omega2;
+      const double pending = st.ff_pending.norm();
+      const Eigen::Vector2d wanted =
+          pending > 0 ? Eigen::Vector2d(-st.ff_pending / pending * std::sqrt(2.0 * a_max * pending)) : Eigen::Vector2d::Zero();
+      Eigen::Vector2d change = wanted - st.ff_velocity;
+      if (change.norm() > a_max * dt) change *= a_max * dt / change.norm();
+      st.ff_velocity += change;
+      st.ff_pending += dt * st.ff_velocity;
+    }
+    com_velocity.head<2>() += st.ff_velocity;
     // Hold the pelvis orientation it had at the start.
     const Eigen::Matrix3d R = st.data.pose[root_].rotation;
     const Eigen::AngleAxisd error(st.base_rotation0 * R.transpose());
@@ -331,18 +376,22 @@ class ComZmpController final : public BalanceController {
       }
       st.q_cmd[j] = clamped;
     }
-    return {st.q_cmd, st.qd};
+    command->q = st.q_cmd;
+    command->qd = st.qd;
   }
 
   std::vector<std::string> TraceColumns() const override {
-    return {"com_x", "com_y", "com_z", "com_ref_x", "com_ref_y", "zmp_ref_x", "zmp_ref_y", "augment_mass", "saturated"};
+    return {"com_x",        "com_y",        "com_z",      "com_ref_x",        "com_ref_y",
+            "zmp_ref_x",    "zmp_ref_y",    "augment_mass", "feedforward_x", "feedforward_y",
+            "augmentation_fallback", "saturated"};
   }
   void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
     const State& st = base_state.As<State>();
     const Eigen::Vector2d shift = config_.reference == "shift" ? st.shift : Eigen::Vector2d::Zero();
     row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() - shift.x(),
                              st.com_ref.y() - shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
-                             st.extra.empty() ? 0.0 : st.extra.front().mass, static_cast<double>(st.saturated)});
+                             st.extra.empty() ? 0.0 : st.extra.front().mass, st.ff_velocity.x(), st.ff_velocity.y(),
+                             st.fallback ? 1.0 : 0.0, static_cast<double>(st.saturated)});
   }
 
  private:
@@ -353,6 +402,28 @@ class ComZmpController final : public BalanceController {
       if (sections_[i].name == name) return static_cast<int>(i);
     }
     return -1;
+  }
+
+  // Keeps the last valid estimate; after estimate_timeout without one, augmentation falls back
+  // to none until a valid estimate returns. Logs once per episode (the only formatting, off the
+  // normal path).
+  void UpdateFallback(double t, const PayloadEstimate& estimate, State* st) const {
+    if (estimate.valid) {
+      st->held = estimate;
+      st->invalid_since = -1.0;
+      if (st->fallback) {
+        st->fallback = false;
+        spdlog::info("com_zmp: valid payload estimate again at t = {:.3f} s; augmentation on", t);
+      }
+      return;
+    }
+    if (!st->held.valid || !config_.augmentation) return;  // nothing to fall back from
+    if (st->invalid_since < 0) st->invalid_since = t;
+    if (!st->fallback && t - st->invalid_since > config_.estimate_timeout) {
+      st->fallback = true;
+      spdlog::warn("com_zmp: no valid payload estimate since t = {:.3f} s; augmentation off (estimate_timeout {:g} s)",
+                   st->invalid_since, config_.estimate_timeout);
+    }
   }
 
   // The robot as the controller sees it: encoders, the IMU's orientation, and the support foot
@@ -371,8 +442,9 @@ class ComZmpController final : public BalanceController {
     base.translation = st->foot_anchor - foot_from_root;
     UpdateKinematics(*model_, s.joints.q, base, &st->data);
 
-    if (estimate.valid) st->held = estimate;
-    const double target = st->held.valid ? st->held.mass : 0.0;
+    UpdateFallback(s.t, estimate, st);
+    const bool augmenting = st->held.valid && !st->fallback;
+    const double target = augmenting ? st->held.mass : 0.0;
     const double dt = s.t - st->last_time;
     const double tau = config_.augmentation_time_constant;
     st->augmented_mass = tau > 0 && dt > 0 ? st->augmented_mass + std::min(1.0, dt / tau) * (target - st->augmented_mass)
@@ -383,6 +455,29 @@ class ComZmpController final : public BalanceController {
     }
     UpdateCenterOfMass(*model_, st->extra, &st->data);
     st->com = st->data.com;
+
+    // Only a change of the estimate itself is a change of the load: switching augmentation off
+    // or on (estimate_timeout) moves the model CoM but not the robot, and is not fed forward.
+    if (config_.augmentation && config_.augmentation_feedforward > 0 && payload_link_ >= 0) {
+      if (augmenting && st->ff_has && st->started) {
+        const Eigen::Vector3d shift =
+            CalcAugmentedCom(*st, st->held.mass, st->held.com) - CalcAugmentedCom(*st, st->ff_mass, st->ff_com);
+        st->ff_pending += config_.augmentation_feedforward * shift.head<2>();
+      }
+      st->ff_has = augmenting;
+      st->ff_mass = st->held.mass;
+      st->ff_com = st->held.com;
+    }
+  }
+
+  // The model CoM at the current poses with the held object taken as (mass, com in the sensor
+  // frame) instead of what st.extra holds.
+  Eigen::Vector3d CalcAugmentedCom(const State& st, double mass, const Eigen::Vector3d& com) const {
+    const KinematicData& d = st.data;
+    Eigen::Vector3d moment = d.mass * d.com;
+    for (const PointMass& p : st.extra) moment -= p.mass * (d.pose[p.link] * p.position);
+    moment += mass * (d.pose[payload_link_] * (sensor_in_link_ * com));
+    return moment / (model_->mass() + mass);
   }
 
   // MECoM (eq. 3–4): the support leg fixes the pelvis motion, the other foot and any Cartesian arm

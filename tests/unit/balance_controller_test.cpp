@@ -5,6 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
+#include "core/random.h"
 #include "core/runner.h"
 #include "test_util.h"
 
@@ -61,27 +65,150 @@ TEST(BalanceController, Fig6WithStaticWrenchKeepsCoMAndZmpStill) {
             "static_wrench");
 }
 
-// With ceres_inertial the steady state and the pelvis hold; during the 0.5 s loads the ZMP peaks
-// at about 12 mm (> the 10 mm bound): the window fit lags the ramping load more than the static
-// filter does. Recorded rather than asserted; open work on the estimator's transient.
-TEST(BalanceController, Fig6WithCeresInertialKeepsCoMAndZmpStillInSteadyState) {
-  const auto m = RunPaper("fig6_control_augmentation.yaml", {"estimator.type=ceres_inertial"}, "fig6_ceres");
-  CheckFig6Steady(m, "ceres_inertial");
-  RecordProperty("com_deviation_max_m", std::to_string(m["com_deviation_max_m"].get<double>()));
-  RecordProperty("zmp_deviation_max_m", std::to_string(m["zmp_deviation_max_m"].get<double>()));
+// ceres_inertial follows the 0.5 s loads continuously (a short sliding window while the load
+// changes) and holds the CoM along gravity, which a static pose does not show, where it was. Its old
+// change detector restarted the window about every 0.1 s during such a load, held a stale estimate
+// between restarts and then jumped, and let the CoM along gravity jump by decimetres: the model
+// CoM height jumped with it and the ZMP peaked at 13 mm.
+TEST(BalanceController, Fig6WithCeresInertialKeepsCoMAndZmpStill) {
+  CheckFig6(RunPaper("fig6_control_augmentation.yaml", {"estimator.type=ceres_inertial"}, "fig6_ceres"),
+            "ceres_inertial");
 }
 
-// On JVRC-1 the steady state and the pelvis hold; the bound during the 0.5 s loads (10 mm) does
-// not yet: the ZMP peaks at about 12 mm when the 2 kg object goes in and out. That is recorded
-// here rather than asserted, and is open work on the controller's transient.
-TEST(BalanceController, Fig6HoldsOnJvrc1InSteadyState) {
+// On JVRC-1 the steady state, the pelvis and the CoM during the loads hold; the ZMP during the 2 kg
+// load and unload does not yet (about 11.4 mm > 10 mm; 12.2 mm without the feed-forward of estimate
+// changes). Not the estimate: with the oracle's exact, instantaneous one it is 10.3 mm. JVRC-1's
+// 2 kg moves its CoM by 10.7 mm (Mahru's by 8.5 mm), and eq. 5 with K_G − K_z = 1/s lets the CoM
+// fall most of that behind a load that passes in 0.5 s; taking the shift back faster needs an
+// acceleration whose ZMP excursion comes on top (docs/mecom.md, "A load that changes"). Recorded
+// rather than asserted.
+TEST(BalanceController, Fig6HoldsOnJvrc1ButForTheZmpPeak) {
   if (!std::filesystem::exists(kJvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << kJvrc1;
   const auto m = RunPaper("fig6_control_augmentation.yaml",
                      {"plant.simbody_humanoid.model=" + kJvrc1, "controller.com_zmp.support_leg=right_leg"},
                      "fig6_jvrc1");
   CheckFig6Steady(m, "JVRC-1");
-  RecordProperty("com_deviation_max_m", std::to_string(m["com_deviation_max_m"].get<double>()));
+  EXPECT_LE(m["com_deviation_max_m"].get<double>(), 0.010) << "JVRC-1";
   RecordProperty("zmp_deviation_max_m", std::to_string(m["zmp_deviation_max_m"].get<double>()));
+}
+
+// The controller with the paper's Fig. 6 config, fed one real snapshot of the standing humanoid
+// again and again at advancing times, and an estimate the test sets: the estimate timeout policy
+// alone, one tick at a time.
+class EstimateTimeout : public ::testing::Test {
+ protected:
+  void Build(const std::vector<std::string>& overrides) {
+    const ExperimentConfig config = LoadExperiment(testing::SourcePath("experiments/paper/fig6_control_augmentation.yaml"), overrides);
+    components_ = BuildComponents(config);
+    auto sim = components_.plant->Start(RandomStreams(config.seed));
+    ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
+    snapshot_ = sim->Sense();
+    state_ = components_.controller->AllocateState(snapshot_);
+    const Eigen::Index n = snapshot_.joints.q.size();
+    command_ = {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+    columns_ = components_.controller->TraceColumns();
+  }
+
+  struct Tick {
+    double augment_mass, fallback, feedforward;
+  };
+  Tick Step(double t, const PayloadEstimate& estimate) {
+    snapshot_.t = t;
+    components_.controller->Update(ControllerInput{snapshot_, estimate, nullptr}, *state_, &command_);
+    std::vector<double> row;
+    components_.controller->AppendTrace(*state_, &row);
+    auto column = [&](const std::string& name) {
+      const auto it = std::find(columns_.begin(), columns_.end(), name);
+      EXPECT_NE(it, columns_.end()) << "no trace column " << name;
+      return it == columns_.end() ? NAN : row[it - columns_.begin()];
+    };
+    return {column("augment_mass"), column("augmentation_fallback"),
+            std::hypot(column("feedforward_x"), column("feedforward_y"))};
+  }
+
+  static PayloadEstimate Estimate(double mass, bool valid) {
+    PayloadEstimate e;
+    e.mass = mass;
+    e.com = Eigen::Vector3d(0.01, -0.02, -0.1);
+    e.valid = valid;
+    e.confidence = valid ? 1.0 : 0.0;
+    return e;
+  }
+
+  static int Count(const std::string& text, const std::string& what) {
+    int n = 0;
+    for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+    return n;
+  }
+
+  Components components_;
+  SensorSnapshot snapshot_;
+  std::unique_ptr<ComponentState> state_;
+  JointCommand command_;
+  std::vector<std::string> columns_;
+};
+
+// Valid, then invalid for 2 s twice over (timeout 1 s), with the estimate changing meanwhile: held,
+// then given up with one warning per episode, then taken up again — the new estimate — with a note.
+// Switching augmentation off and on is not a change of load: nothing of it is fed forward.
+TEST_F(EstimateTimeout, HoldsThenFallsBackOncePerEpisodeAndResumes) {
+  Build({});
+  ::testing::internal::CaptureStdout();
+  const double dt = 0.001;
+  for (long k = 0; k <= 7000; ++k) {
+    const double t = k * dt;
+    // valid 2 kg until 2 s; invalid (2.5 kg on offer) until 4 s; valid 1.5 kg until 5 s; invalid
+    // until 7 s.
+    const bool valid = t < 2.0 || (t >= 4.0 && t < 5.0);
+    const double mass = t < 2.0 ? 2.0 : t < 4.0 ? 2.5 : 1.5;
+    const Tick tick = Step(t, Estimate(mass, valid));
+    SCOPED_TRACE("t = " + std::to_string(t));
+    // Invalid from the ticks at 2 s and 5 s; longer than 1 s from the ticks after 3 s and 6 s.
+    const bool timed_out = (k > 3000 && k < 4000) || k > 6000;
+    const bool holding = (k >= 2000 && k <= 3000) || (k >= 5000 && k <= 6000);
+    ASSERT_EQ(tick.fallback, timed_out ? 1.0 : 0.0);
+    if (timed_out) {
+      ASSERT_EQ(tick.augment_mass, 0.0) << "the virtual link is removed";
+    } else if (holding) {
+      ASSERT_EQ(tick.augment_mass, t < 4.0 ? 2.0 : 1.5) << "the last valid estimate is held";
+    } else {
+      ASSERT_EQ(tick.augment_mass, mass) << "the valid estimate is used";
+    }
+    ASSERT_EQ(tick.feedforward, 0.0) << "a fallback or a resumption is not a change of load";
+  }
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(Count(out, "augmentation off"), 2) << out;
+  EXPECT_EQ(Count(out, "augmentation on"), 1) << out;
+  EXPECT_EQ(Count(out, "com_zmp: no valid payload estimate since t = 2.000 s; augmentation off (estimate_timeout 1 s)"), 1) << out;
+  EXPECT_EQ(Count(out, "since t = 5.000 s"), 1) << out;
+  EXPECT_EQ(Count(out, "valid payload estimate again at t = 4.000 s"), 1) << out;
+}
+
+// An estimator that never had a valid estimate has nothing to fall back from; with
+// augmentation_time_constant the virtual link fades out through the lag instead of vanishing.
+TEST_F(EstimateTimeout, NeverValidIsNoFallbackAndTheLagFadesTheLinkOut) {
+  Build({"controller.com_zmp.estimate_timeout=0.5", "controller.com_zmp.augmentation_time_constant=0.2"});
+  ::testing::internal::CaptureStdout();
+  for (long k = 0; k <= 1000; ++k) EXPECT_EQ(Step(k * 0.001, Estimate(2.0, false)).fallback, 0.0);
+  double mass_at_fallback = NAN, later = NAN;
+  for (long k = 1001; k <= 4000; ++k) {
+    const double t = k * 0.001;
+    const Tick tick = Step(t, Estimate(2.0, t < 2.0));
+    if (k == 2500) {
+      EXPECT_EQ(tick.fallback, 0.0) << "invalid for exactly the timeout: not yet";
+    }
+    if (k == 2501) {
+      EXPECT_EQ(tick.fallback, 1.0);
+      mass_at_fallback = tick.augment_mass;
+    }
+    if (k == 2701) later = tick.augment_mass;  // one time constant later
+  }
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  EXPECT_EQ(Count(out, "augmentation off (estimate_timeout 0.5 s)"), 1) << out;
+  EXPECT_GT(mass_at_fallback, 1.9) << "the lag had reached the estimate before the fallback";
+  // Discrete first-order lag: 200 ticks of (1 − 1 ms / 0.2 s), e^−1 to within 0.3 %.
+  EXPECT_NEAR(later, mass_at_fallback * std::pow(1.0 - 0.001 / 0.2, 200), 1e-9) << "one time constant into the fade-out";
+  EXPECT_GT(later, 0.0) << "faded, not removed at once";
 }
 
 TEST(BalanceController, GainsAreValidatedAtLoad) {
