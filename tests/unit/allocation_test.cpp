@@ -152,7 +152,7 @@ TEST(Allocation, WholeBodyTickAllocatesNothing) {
 }
 
 // The embedded Cartesian motion of an arm, with the null-space posture task of a 7-dof arm on JVRC-1.
-TEST(Allocation, MecomTickWithCartesianArmsAllocatesNothingButTheReturnedCommand) {
+TEST(Allocation, MecomTickWithCartesianArmsAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("mecom", {"controller.com_zmp.cartesian_arms=[left_arm]"});
   const std::string jvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
