@@ -16,33 +16,6 @@
 namespace counterpoise {
 namespace {
 
-std::vector<std::map<std::string, std::string>> ReadCsvRows(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (char c : text) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) cells.push_back(cell), cell.clear();
-      else cell += c;
-    }
-    cells.push_back(cell);
-    return cells;
-  };
-  std::vector<std::map<std::string, std::string>> rows;
-  if (!std::getline(in, line)) return rows;
-  const auto header = split(line);
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 TEST(SweepGolden, PaperConditionsMatchTheirGoldenMetrics) {
   const auto golden = nlohmann::json::parse(testing::ReadText(testing::SourcePath("tests/golden/paper_metrics.json")));
   ASSERT_FALSE(golden["runs"].empty()) << "tests/golden/paper_metrics.json holds no runs: run scripts/update-golden";
@@ -51,7 +24,7 @@ TEST(SweepGolden, PaperConditionsMatchTheirGoldenMetrics) {
                                           testing::SourcePath("tests/golden/paper.yaml") + " --jobs 2 --out " +
                                           (dir / "sweep").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  const auto rows = ReadCsvRows(dir / "sweep/summary.csv");
+  const auto rows = testing::ReadCsvRows(dir / "sweep/summary.csv");
   ASSERT_EQ(rows.size(), golden["runs"].size());
 
   std::ostringstream table;

@@ -60,33 +60,9 @@ std::string ExpectInputError(const fs::path& file) {
   return {};
 }
 
-// summary.csv as rows of cells (no quoted commas in these tests' cells).
+// summary.csv as rows of cells.
 std::vector<std::map<std::string, std::string>> ReadSummary(const fs::path& dir) {
-  std::ifstream in(dir / "summary.csv");
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<std::map<std::string, std::string>> rows;
-  auto split = [](const std::string& text) {
-    std::vector<std::string> cells;
-    std::string cell;
-    bool quoted = false;
-    for (char c : text) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) cells.push_back(std::move(cell)), cell.clear();
-      else cell += c;
-    }
-    cells.push_back(cell);
-    return cells;
-  };
-  if (!std::getline(in, line)) return rows;
-  header = split(line);
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
-    rows.push_back(std::move(row));
-  }
-  return rows;
+  return testing::ReadCsvRows(dir / "summary.csv");
 }
 
 std::map<std::string, int> StatusCounts(const fs::path& dir) {
