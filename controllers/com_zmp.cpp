@@ -4,7 +4,7 @@
 // pseudo-inverse. With augmentation (eq. 8–9) the estimated object joins the hand as a point
 // mass, so the model CoM is the CoM of robot and object, and the references never change. A
 // change of the estimate is partly fed forward (eq. 5 alone takes a load back only at the rate
-// K_G − K_z), with the acceleration bounded by a ZMP budget; without a valid estimate for
+// K_G − K_z), with the acceleration bounded by ZMP budgets; without a valid estimate for
 // estimate_timeout, augmentation falls back to none until one returns.
 // Derivation in the code's notation: docs/mecom.md.
 #include <spdlog/spdlog.h>
@@ -27,8 +27,8 @@ using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 struct ComZmpConfig {
-  double k_com = 2.0;
-  double k_zmp = 1.0;
+  double k_com = 1.0;
+  double k_zmp = 0.3;
   double k_height = 2.0;
   double k_orientation = 5.0;
   double k_posture = 1.0;
@@ -43,8 +43,9 @@ struct ComZmpConfig {
   std::string reference = "fixed";
   double k_shift = 0.5;
   double augmentation_time_constant = 0.0;
-  double augmentation_feedforward = 0.3;
+  double augmentation_feedforward = 0.2;
   double feedforward_zmp_budget = 0.005;
+  double feedforward_braking_budget = 0.04;
   double estimate_timeout = 1.0;
 
   template <class A>
@@ -67,6 +68,9 @@ struct ComZmpConfig {
     a("feedforward_zmp_budget", feedforward_zmp_budget,
       Doc("the feed-forward accelerates the body no harder than would move the ZMP this far "
           "(linear inverted pendulum: acceleration / ω²), however fast the estimate changes [m]").Greater(0));
+    a("feedforward_braking_budget", feedforward_braking_budget,
+      Doc("the feed-forward slows down no harder than would move the ZMP this far; braking a body that "
+          "moves away from the load moves the ZMP away from the load too, back toward its reference [m]").Greater(0));
     a("estimate_timeout", estimate_timeout,
       Doc("after this long without a valid estimate (having had one), augmentation falls back to none "
           "until a valid estimate returns [s]").Min(0));
@@ -336,16 +340,20 @@ class ComZmpController final : public BalanceController {
     com_velocity.head<2>() = config_.k_com * (com_ref - st.com.head<2>()) - config_.k_zmp * (st.zmp_ref - zmp);
     com_velocity.z() = config_.k_height * (st.com_ref.z() - st.com.z());
     // The feed-forward of estimate changes: the body takes back what is pending as fast as the
-    // ZMP budget allows — the quickest approach with the acceleration bounded, braking so as to
-    // arrive at rest — and eq. 5 corrects the rest.
+    // ZMP budgets allow, braking so as to arrive at rest, and eq. 5 corrects the rest. Speeding
+    // up away from the load pushes the ZMP toward it, on top of the load itself, so that is held
+    // to the tight budget; braking pulls the ZMP back, so it may be harder, which lets the body
+    // run faster for the same distance (docs/mecom.md, "Choosing the gains").
     if (dt > 0) {
       // ω² = g / CoM height above the support foot.
       const double omega2 = info_.gravity / std::max(0.1, st.com_ref.z() - st.foot_anchor.z());
-      const double a_max = config_.feedforward_zmp_budget * omega2;
+      const double a_speed_up = config_.feedforward_zmp_budget * omega2;
+      const double a_brake = config_.feedforward_braking_budget * omega2;
       const double pending = st.ff_pending.norm();
       const Eigen::Vector2d wanted =
-          pending > 0 ? Eigen::Vector2d(-st.ff_pending / pending * std::sqrt(2.0 * a_max * pending)) : Eigen::Vector2d::Zero();
+          pending > 0 ? Eigen::Vector2d(-st.ff_pending / pending * std::sqrt(2.0 * a_brake * pending)) : Eigen::Vector2d::Zero();
       Eigen::Vector2d change = wanted - st.ff_velocity;
+      const double a_max = (st.ff_velocity + change).norm() > st.ff_velocity.norm() ? a_speed_up : a_brake;
       if (change.norm() > a_max * dt) change *= a_max * dt / change.norm();
       st.ff_velocity += change;
       st.ff_pending += dt * st.ff_velocity;

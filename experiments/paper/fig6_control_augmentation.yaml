@@ -27,8 +27,8 @@ estimator:
 controller:
   type: com_zmp
   com_zmp:
-    k_com: 2.0
-    k_zmp: 1.0
+    k_com: 1.0
+    k_zmp: 0.3
     augmentation: true
     resolver: mecom
 log:

@@ -34,20 +34,15 @@ TEST(BalanceController, Fig5SettlesWhereEquation5Predicts) {
   const auto fig4 = RunPaper("fig4_no_control.yaml", {}, "fig4");
   const auto fig5 = RunPaper("fig5_control_no_augmentation.yaml", {}, "fig5");
   const double delta = fig4["com_shift_toward_load_plateau_m"].get<double>();
-  const double k_com = 2.0, k_zmp = 1.0;  // the experiment file's gains
+  const YAML::Node gains =
+      LoadExperiment(testing::SourcePath("experiments/paper/fig5_control_no_augmentation.yaml"), {})
+          .resolved["controller"]["com_zmp"];
+  const double k_com = gains["k_com"].as<double>(), k_zmp = gains["k_zmp"].as<double>();
   const double predicted = delta * k_com / (k_com - k_zmp);
   const double shift = fig5["com_shift_toward_load_plateau_m"].get<double>();
   EXPECT_NEAR(shift, predicted, 0.2 * predicted)
       << "Fig. 5 CoM shift " << shift << " vs eq. 5's " << predicted << ", difference " << shift - predicted;
   EXPECT_GT(shift, delta) << "control without augmentation drifts further than no control";
-}
-
-void CheckFig6Steady(const nlohmann::json& m, const std::string& what) {
-  EXPECT_LE(m["com_deviation_steady_max_m"].get<double>(), 0.005) << what;
-  EXPECT_LE(m["zmp_deviation_steady_max_m"].get<double>(), 0.005) << what;
-  const double pelvis = m["pelvis_shift_toward_load_plateau_m"].get<double>();
-  EXPECT_GE(pelvis, -0.025) << what << ": pelvis " << pelvis;
-  EXPECT_LE(pelvis, -0.015) << what << ": pelvis " << pelvis;
 }
 
 void CheckFig6(const nlohmann::json& m, const std::string& what) {
@@ -75,21 +70,15 @@ TEST(BalanceController, Fig6WithCeresInertialKeepsCoMAndZmpStill) {
             "ceres_inertial");
 }
 
-// On JVRC-1 the steady state, the pelvis and the CoM during the loads hold; the ZMP during the 2 kg
-// load and unload does not yet (about 11.4 mm > 10 mm; 12.2 mm without the feed-forward of estimate
-// changes). Not the estimate: with the oracle's exact, instantaneous one it is 10.3 mm. JVRC-1's
-// 2 kg moves its CoM by 10.7 mm (Mahru's by 8.5 mm), and eq. 5 with K_G − K_z = 1/s lets the CoM
-// fall most of that behind a load that passes in 0.5 s; taking the shift back faster needs an
-// acceleration whose ZMP excursion comes on top (docs/mecom.md, "A load that changes"). Recorded
-// rather than asserted.
-TEST(BalanceController, Fig6HoldsOnJvrc1ButForTheZmpPeak) {
+// The same experiment on a second, third-party model: JVRC-1's 2 kg moves its CoM by 10.7 mm (Mahru's
+// by 8.5 mm), which puts the ZMP during the 0.5 s loads close to what any controller that only
+// reacts to the load can do (docs/mecom.md, "Choosing the gains").
+TEST(BalanceController, Fig6HoldsOnJvrc1) {
   if (!std::filesystem::exists(kJvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << kJvrc1;
-  const auto m = RunPaper("fig6_control_augmentation.yaml",
+  CheckFig6(RunPaper("fig6_control_augmentation.yaml",
                      {"plant.simbody_humanoid.model=" + kJvrc1, "controller.com_zmp.support_leg=right_leg"},
-                     "fig6_jvrc1");
-  CheckFig6Steady(m, "JVRC-1");
-  EXPECT_LE(m["com_deviation_max_m"].get<double>(), 0.010) << "JVRC-1";
-  RecordProperty("zmp_deviation_max_m", std::to_string(m["zmp_deviation_max_m"].get<double>()));
+                     "fig6_jvrc1"),
+            "JVRC-1");
 }
 
 // The controller with the paper's Fig. 6 config, fed one real snapshot of the standing humanoid
