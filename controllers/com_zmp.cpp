@@ -63,10 +63,10 @@ struct ComZmpConfig {
           "jump of the estimate does not jolt the body (0: none) [s]").Min(0));
     a("augmentation_feedforward", augmentation_feedforward,
       Doc("share of the horizontal CoM shift a change of the estimate causes that the body takes back "
-          "by itself, as fast as feedforward_zmp_budget allows, on top of eq. 5 (0: eq. 5 alone; "
+          "by itself, as fast as the two feed-forward budgets allow, on top of eq. 5 (0: eq. 5 alone; "
           "docs/mecom.md)").Min(0).Max(1));
     a("feedforward_zmp_budget", feedforward_zmp_budget,
-      Doc("the feed-forward accelerates the body no harder than would move the ZMP this far "
+      Doc("the feed-forward speeds the body up no harder than would move the ZMP this far "
           "(linear inverted pendulum: acceleration / ω²), however fast the estimate changes [m]").Greater(0));
     a("feedforward_braking_budget", feedforward_braking_budget,
       Doc("the feed-forward slows down no harder than would move the ZMP this far; braking a body that "
