@@ -46,6 +46,7 @@ struct ComZmpConfig {
   double augmentation_feedforward = 0.2;
   double feedforward_zmp_budget = 0.005;
   double feedforward_braking_budget = 0.04;
+  double feedforward_time_constant = 0.005;
   double estimate_timeout = 1.0;
 
   template <class A>
@@ -71,6 +72,9 @@ struct ComZmpConfig {
     a("feedforward_braking_budget", feedforward_braking_budget,
       Doc("the feed-forward slows down no harder than would move the ZMP this far; braking a body that "
           "moves away from the load moves the ZMP away from the load too, back toward its reference [m]").Greater(0));
+    a("feedforward_time_constant", feedforward_time_constant,
+      Doc("the feed-forward moves no faster than what is pending over this time, so that the small "
+          "changes of a noisy estimate do not shake the body [s]").Greater(0));
     a("estimate_timeout", estimate_timeout,
       Doc("after this long without a valid estimate (having had one), augmentation falls back to none "
           "until a valid estimate returns [s]").Min(0));
@@ -350,8 +354,10 @@ class ComZmpController final : public BalanceController {
       const double a_speed_up = config_.feedforward_zmp_budget * omega2;
       const double a_brake = config_.feedforward_braking_budget * omega2;
       const double pending = st.ff_pending.norm();
-      const Eigen::Vector2d wanted =
-          pending > 0 ? Eigen::Vector2d(-st.ff_pending / pending * std::sqrt(2.0 * a_brake * pending)) : Eigen::Vector2d::Zero();
+      // Near arrival √(2·a·pending) grows without bound per unit pending, and the estimate's noise
+      // would shake the body: there the approach is first order instead.
+      const double speed = std::min(std::sqrt(2.0 * a_brake * pending), pending / config_.feedforward_time_constant);
+      const Eigen::Vector2d wanted = pending > 0 ? Eigen::Vector2d(-st.ff_pending / pending * speed) : Eigen::Vector2d::Zero();
       Eigen::Vector2d change = wanted - st.ff_velocity;
       const double a_max = (st.ff_velocity + change).norm() > st.ff_velocity.norm() ? a_speed_up : a_brake;
       if (change.norm() > a_max * dt) change *= a_max * dt / change.norm();
