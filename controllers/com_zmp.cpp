@@ -358,8 +358,8 @@ class ComZmpController final : public BalanceController {
       // would shake the body: there the approach is first order instead.
       const double speed = std::min(std::sqrt(2.0 * a_brake * pending), pending / config_.feedforward_time_constant);
       const Eigen::Vector2d wanted = pending > 0 ? Eigen::Vector2d(-st.ff_pending / pending * speed) : Eigen::Vector2d::Zero();
+      const double a_max = wanted.norm() > st.ff_velocity.norm() ? a_speed_up : a_brake;
       Eigen::Vector2d change = wanted - st.ff_velocity;
-      const double a_max = (st.ff_velocity + change).norm() > st.ff_velocity.norm() ? a_speed_up : a_brake;
       if (change.norm() > a_max * dt) change *= a_max * dt / change.norm();
       st.ff_velocity += change;
       st.ff_pending += dt * st.ff_velocity;
