@@ -1,8 +1,9 @@
 // `com_zmp`: the paper's balance controller. A CoM–ZMP law (eq. 5) gives the CoM velocity; a
 // resolver turns it into joint velocities of the whole body — the MECoM resolution (eq. 3–4,
 // Choi, Kim, Oh, You, IEEE T-RO 23(6), 2007) or, for ablation, a plain whole-body damped
-// pseudo-inverse. With augmentation (eq. 8–9) the estimated object joins the hand as a point
-// mass, so the model CoM is the CoM of robot and object, and the references never change. A
+// pseudo-inverse. With augmentation (eq. 8–9) the object estimated in each payload hand joins that
+// hand as a point mass, so the model CoM is the CoM of robot and objects, and the references never
+// change. A
 // change of the estimate is partly fed forward (eq. 5 alone takes a load back only at the rate
 // K_G − K_z), with the acceleration bounded by ZMP budgets; without a valid estimate for
 // estimate_timeout, augmentation falls back to none until one returns.
@@ -181,6 +182,13 @@ class ComZmpController final : public BalanceController {
  public:
   using Config = ComZmpConfig;
 
+  // A payload hand, named by its wrist sensor.
+  struct Hand {
+    std::string name;  // its wrist sensor
+    int link = -1;     // the sensor's link, which the held object rides on
+    Pose sensor_in_link;
+  };
+
   ComZmpController(const Config& config, const BuildContext& context)
       : config_(config), info_(*context.plant) {
     if (context.robot_model == nullptr) {
@@ -222,12 +230,18 @@ class ComZmpController final : public BalanceController {
     }
     root_ = robot.root_link;
     imu_link_ = robot.FindLink(desc.imu_link.empty() ? desc.pelvis_link : desc.imu_link);
-    // The held object rides on the payload hand's sensor link.
-    for (const auto& s : desc.sensors) {
-      if (s.name == desc.payload_hand.sensor) {
-        payload_link_ = robot.FindLink(s.link);
-        sensor_in_link_ = Pose::FromXyzRpy(s.position, s.rpy);
+    // Each held object rides on its hand's sensor link (the hands in the plant's wrist order).
+    for (const auto& name : info_.wrist_sensors) {
+      Hand hand;
+      hand.name = name;
+      for (const auto& s : desc.sensors) {
+        if (s.name == name) {
+          hand.link = robot.FindLink(s.link);
+          hand.sensor_in_link = Pose::FromXyzRpy(s.position, s.rpy);
+        }
       }
+      if (hand.link < 0) throw InputError("controller com_zmp: the model has no sensor named '" + name + "'");
+      hands_.push_back(hand);
     }
     // The sections with an embedded Cartesian motion, in section order (the order eq. 4 sums them).
     for (std::size_t i = 0; i < sections_.size(); ++i) {
@@ -241,6 +255,19 @@ class ComZmpController final : public BalanceController {
       upper_[j] = robot.joints[robot.actuated[j]].upper;
     }
   }
+
+  // What the controller holds of one payload hand's estimate.
+  struct HandState {
+    PayloadEstimate held;  // last valid estimate
+    double invalid_since = -1.0;  // first tick of the current run of invalid estimates; -1: valid
+    bool fallback = false;        // estimate_timeout passed: augmentation is off
+    double augmented_mass = 0.0;  // the estimate's mass through the first-order lag
+    int extra = -1;               // its point mass in State::extra; -1: none
+    // The estimate the feed-forward last measured the shift of the model CoM against.
+    double ff_mass = 0.0;
+    Eigen::Vector3d ff_com = Eigen::Vector3d::Zero();
+    bool ff_has = false;
+  };
 
   struct State : ComponentState {
     explicit State(const KinematicModel& model)
@@ -272,32 +299,26 @@ class ComZmpController final : public BalanceController {
     Eigen::Vector2d zmp_sum = Eigen::Vector2d::Zero();
     int samples = 0;
     bool started = false;
-    PayloadEstimate held;  // last valid estimate
-    double invalid_since = -1.0;  // first tick of the current run of invalid estimates; -1: valid
-    bool fallback = false;        // estimate_timeout passed: augmentation is off
     // Feed-forward of estimate changes (augmentation_feedforward): the shift of the model CoM the
-    // body has yet to take back, and the estimate it was last measured against.
+    // body has yet to take back.
     Eigen::Vector2d ff_pending = Eigen::Vector2d::Zero();
     Eigen::Vector2d ff_velocity = Eigen::Vector2d::Zero();
-    double ff_mass = 0.0;
-    Eigen::Vector3d ff_com = Eigen::Vector3d::Zero();
-    bool ff_has = false;
     Eigen::Vector3d com = Eigen::Vector3d::Zero();
     Eigen::Vector2d shift = Eigen::Vector2d::Zero();
     int saturated = 0;
     double last_time = 0.0;
-    double augmented_mass = 0.0;  // the estimate's mass through the first-order lag
+    std::vector<HandState> hands;  // one per payload hand, the plant's wrist order
     std::vector<PointMass> extra;
   };
 
-  std::unique_ptr<ComponentState> AllocateState(const SensorSnapshot& first) const override {
+  std::unique_ptr<ComponentState> AllocateState(const RunContext&) const override {
     auto state = std::make_unique<State>(*model_);
     state->q0 = info_.initial_q;
     state->q_cmd = info_.initial_q;
     state->qd = Eigen::VectorXd::Zero(info_.initial_q.size());
     for (int i : cartesian_) state->cartesian.emplace_back(i, static_cast<Eigen::Index>(sections_[i].joints.size()));
-    state->extra.reserve(1);  // the held object, once there is an estimate
-    (void)first;
+    state->hands.resize(hands_.size());
+    state->extra.reserve(hands_.size());  // the held objects, once there are estimates
     return state;
   }
 
@@ -305,7 +326,7 @@ class ComZmpController final : public BalanceController {
     State& st = base_state.As<State>();
     const SensorSnapshot& s = input.sensors;
     const double dt = st.anchored ? s.t - last_t(st) : 0.0;
-    UpdateModel(s, input.payload, &st);
+    UpdateModel(s, input.payloads, &st);
     st.last_time = s.t;
 
     if (s.t < config_.start_time) {
@@ -404,12 +425,25 @@ class ComZmpController final : public BalanceController {
     const Eigen::Vector2d shift = config_.reference == "shift" ? st.shift : Eigen::Vector2d::Zero();
     row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() - shift.x(),
                              st.com_ref.y() - shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
-                             st.extra.empty() ? 0.0 : st.extra.front().mass, st.ff_velocity.x(), st.ff_velocity.y(),
-                             st.fallback ? 1.0 : 0.0, static_cast<double>(st.saturated)});
+                             AugmentedMass(st), st.ff_velocity.x(), st.ff_velocity.y(),
+                             Fallback(st) ? 1.0 : 0.0, static_cast<double>(st.saturated)});
   }
 
  private:
   static double last_t(const State& st) { return st.last_time; }
+
+  // The mass the model CoM holds beyond the robot's own, over all hands.
+  static double AugmentedMass(const State& st) {
+    double mass = 0.0;
+    for (const PointMass& p : st.extra) mass += p.mass;
+    return mass;
+  }
+  static bool Fallback(const State& st) {
+    for (const HandState& h : st.hands) {
+      if (h.fallback) return true;
+    }
+    return false;
+  }
 
   int FindSection(const std::string& name) const {
     for (std::size_t i = 0; i < sections_.size(); ++i) {
@@ -421,13 +455,13 @@ class ComZmpController final : public BalanceController {
   // Keeps the last valid estimate; after estimate_timeout without one, augmentation falls back
   // to none until a valid estimate returns. Logs once per episode (the only formatting, off the
   // normal path).
-  void UpdateFallback(double t, const PayloadEstimate& estimate, State* st) const {
+  void UpdateFallback(double t, const PayloadEstimate& estimate, const Hand& hand, HandState* st) const {
     if (estimate.valid) {
       st->held = estimate;
       st->invalid_since = -1.0;
       if (st->fallback) {
         st->fallback = false;
-        spdlog::info("com_zmp: valid payload estimate again at t = {:.3f} s; augmentation on", t);
+        spdlog::info("com_zmp: valid payload estimate of {} again at t = {:.3f} s; augmentation on", hand.name, t);
       }
       return;
     }
@@ -435,14 +469,14 @@ class ComZmpController final : public BalanceController {
     if (st->invalid_since < 0) st->invalid_since = t;
     if (!st->fallback && t - st->invalid_since > config_.estimate_timeout) {
       st->fallback = true;
-      spdlog::warn("com_zmp: no valid payload estimate since t = {:.3f} s; augmentation off (estimate_timeout {:g} s)",
-                   st->invalid_since, config_.estimate_timeout);
+      spdlog::warn("com_zmp: no valid payload estimate of {} since t = {:.3f} s; augmentation off (estimate_timeout {:g} s)",
+                   hand.name, st->invalid_since, config_.estimate_timeout);
     }
   }
 
   // The robot as the controller sees it: encoders, the IMU's orientation, and the support foot
   // taken as fixed where it stood at the first tick.
-  void UpdateModel(const SensorSnapshot& s, const PayloadEstimate& estimate, State* st) const {
+  void UpdateModel(const SensorSnapshot& s, const std::vector<PayloadEstimate>& estimates, State* st) const {
     UpdateKinematics(*model_, s.joints.q, Pose(), &st->data0);
     Pose base;
     base.rotation = s.imu.orientation.toRotationMatrix() * st->data0.pose[imu_link_].rotation.transpose();
@@ -456,42 +490,60 @@ class ComZmpController final : public BalanceController {
     base.translation = st->foot_anchor - foot_from_root;
     UpdateKinematics(*model_, s.joints.q, base, &st->data);
 
-    UpdateFallback(s.t, estimate, st);
-    const bool augmenting = st->held.valid && !st->fallback;
-    const double target = augmenting ? st->held.mass : 0.0;
     const double dt = s.t - st->last_time;
     const double tau = config_.augmentation_time_constant;
-    st->augmented_mass = tau > 0 && dt > 0 ? st->augmented_mass + std::min(1.0, dt / tau) * (target - st->augmented_mass)
-                                           : target;
     st->extra.clear();
-    if (config_.augmentation && payload_link_ >= 0 && st->held.valid && st->augmented_mass > 0) {
-      st->extra.push_back({payload_link_, st->augmented_mass, sensor_in_link_ * st->held.com});
+    for (std::size_t h = 0; h < hands_.size(); ++h) {
+      HandState& hs = st->hands[h];
+      UpdateFallback(s.t, h < estimates.size() ? estimates[h] : PayloadEstimate(), hands_[h], &hs);
+      const bool augmenting = hs.held.valid && !hs.fallback;
+      const double target = augmenting ? hs.held.mass : 0.0;
+      hs.augmented_mass = tau > 0 && dt > 0 ? hs.augmented_mass + std::min(1.0, dt / tau) * (target - hs.augmented_mass)
+                                            : target;
+      hs.extra = -1;
+      if (config_.augmentation && hs.held.valid && hs.augmented_mass > 0) {
+        hs.extra = static_cast<int>(st->extra.size());
+        st->extra.push_back({hands_[h].link, hs.augmented_mass, hands_[h].sensor_in_link * hs.held.com});
+      }
     }
     UpdateCenterOfMass(*model_, st->extra, &st->data);
     st->com = st->data.com;
 
-    // Only a change of the estimate itself is a change of the load: switching augmentation off
+    // Only a change of an estimate itself is a change of the load: switching augmentation off
     // or on (estimate_timeout) moves the model CoM but not the robot, and is not fed forward.
-    if (config_.augmentation && config_.augmentation_feedforward > 0 && payload_link_ >= 0) {
-      if (augmenting && st->ff_has && st->started) {
-        const Eigen::Vector3d shift =
-            CalcAugmentedCom(*st, st->held.mass, st->held.com) - CalcAugmentedCom(*st, st->ff_mass, st->ff_com);
-        st->ff_pending += config_.augmentation_feedforward * shift.head<2>();
+    if (config_.augmentation && config_.augmentation_feedforward > 0) {
+      for (std::size_t h = 0; h < hands_.size(); ++h) {
+        HandState& hs = st->hands[h];
+        const bool augmenting = hs.held.valid && !hs.fallback;
+        if (augmenting && hs.ff_has && st->started) {
+          const Eigen::Vector3d shift = CalcAugmentedCom(*st, h, hs.held.mass, hs.held.com) -
+                                        CalcAugmentedCom(*st, h, hs.ff_mass, hs.ff_com);
+          st->ff_pending += config_.augmentation_feedforward * shift.head<2>();
+        }
+        hs.ff_has = augmenting;
+        hs.ff_mass = hs.held.mass;
+        hs.ff_com = hs.held.com;
       }
-      st->ff_has = augmenting;
-      st->ff_mass = st->held.mass;
-      st->ff_com = st->held.com;
     }
   }
 
-  // The model CoM at the current poses with the held object taken as (mass, com in the sensor
-  // frame) instead of what st.extra holds.
-  Eigen::Vector3d CalcAugmentedCom(const State& st, double mass, const Eigen::Vector3d& com) const {
+  // The model CoM at the current poses with hand h's object taken as (mass, com in the sensor
+  // frame) instead of what st.extra holds for it; the other hands' objects as st.extra holds them.
+  Eigen::Vector3d CalcAugmentedCom(const State& st, std::size_t h, double mass, const Eigen::Vector3d& com) const {
     const KinematicData& d = st.data;
     Eigen::Vector3d moment = d.mass * d.com;
-    for (const PointMass& p : st.extra) moment -= p.mass * (d.pose[p.link] * p.position);
-    moment += mass * (d.pose[payload_link_] * (sensor_in_link_ * com));
-    return moment / (model_->mass() + mass);
+    double others = 0.0;
+    for (std::size_t i = 0; i < st.extra.size(); ++i) {
+      const PointMass& p = st.extra[i];
+      if (static_cast<int>(i) == st.hands[h].extra) {
+        moment -= p.mass * (d.pose[p.link] * p.position);
+      } else {
+        others += p.mass;
+      }
+    }
+    const Hand& hand = hands_[h];
+    moment += mass * (d.pose[hand.link] * (hand.sensor_in_link * com));
+    return moment / (model_->mass() + others + mass);
   }
 
   // MECoM (eq. 3–4): the support leg fixes the pelvis motion, the other foot and any Cartesian arm
@@ -611,8 +663,8 @@ class ComZmpController final : public BalanceController {
   std::unique_ptr<KinematicModel> model_;
   std::vector<Section> sections_;
   std::vector<int> cartesian_;  // sections with an embedded Cartesian motion (the other leg, Cartesian arms)
-  int base_ = -1, other_leg_ = -1, root_ = -1, imu_link_ = -1, payload_link_ = -1;
-  Pose sensor_in_link_;
+  int base_ = -1, other_leg_ = -1, root_ = -1, imu_link_ = -1;
+  std::vector<Hand> hands_;  // the plant's wrist sensors, in order
   Eigen::VectorXd lower_, upper_;
 };
 

@@ -124,7 +124,7 @@ class HoldPosture final : public BalanceController {
     JointCommand command;
   };
 
-  std::unique_ptr<ComponentState> AllocateState(const SensorSnapshot&) const override {
+  std::unique_ptr<ComponentState> AllocateState(const RunContext&) const override {
     auto state = std::make_unique<State>();
     state->command.q = initial_q_;
     state->command.qd = Eigen::VectorXd::Zero(initial_q_.size());

@@ -204,8 +204,10 @@ GroundTruth PayloadTruth::At(double time) const {
   if (t.empty()) return truth;
   auto it = std::upper_bound(t.begin(), t.end(), time + 1e-9);
   const std::size_t i = it == t.begin() ? 0 : static_cast<std::size_t>(it - t.begin() - 1);
-  truth.payload_mass = mass[i];
-  truth.payload_com = com[i];
+  HandTruth held;
+  held.payload_mass = mass[i];
+  held.payload_com = com[i];
+  truth.hands.push_back(held);  // the trace's plain columns are the first hand's
   return truth;
 }
 
@@ -253,8 +255,8 @@ PayloadTruth ParsePayloadTruth(std::istream& in, const std::string& trace_csv) {
 ReplayResult ReplayWristLog(const PayloadEstimator& estimator, const std::vector<WristSample>& samples,
                             const PayloadTruth* truth, double from) {
   ReplayResult result;
-  std::unique_ptr<ComponentState> state = estimator.AllocateState();
-  const bool oracle = estimator.needs_ground_truth();
+  std::unique_ptr<ComponentState> state = estimator.AllocateState(RunContext{});
+  const bool oracle = estimator.needs().ground_truth;
   SensorScreen screen;  // as in a live run: a repeated sample does not reach the estimator
   PayloadEstimate e;
   double total_us = 0.0;

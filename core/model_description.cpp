@@ -143,21 +143,28 @@ class ModelChecker {
       }
     }
 
-    if (!d.payload_hand.sensor.empty()) {
-      const YAML::Node node = root_["payload_hand"];
+    std::set<std::string> hand_sensors;
+    auto check_hand = [&](const HandDescription& hand, const std::string& key, const YAML::Node& node) {
       const auto sensor = std::find_if(d.sensors.begin(), d.sensors.end(),
-                                       [&](const SensorDescription& s) { return s.name == d.payload_hand.sensor; });
+                                       [&](const SensorDescription& s) { return s.name == hand.sensor; });
       if (sensor == d.sensors.end()) {
-        reader_.Fail("payload_hand.sensor", node["sensor"], "the name of one of the sensors",
-                     Quote(d.payload_hand.sensor));
+        reader_.Fail(key + ".sensor", node["sensor"], "the name of one of the sensors", Quote(hand.sensor));
       }
-      const int link = RequireLink("payload_hand.link", node["link"], d.payload_hand.link);
+      if (!hand_sensors.insert(hand.sensor).second) {
+        reader_.Fail(key + ".sensor", node["sensor"], "a sensor that no other payload hand has",
+                     Quote(hand.sensor) + " again");
+      }
+      const int link = RequireLink(key + ".link", node["link"], hand.link);
       // The wrist sensor must feel the payload: the payload link must lie on its distal side.
       if (!IsInSubtree(robot, robot.FindLink(sensor->link), link)) {
-        reader_.Fail("payload_hand.link", node["link"],
+        reader_.Fail(key + ".link", node["link"],
                      "a link at or beyond sensor " + Quote(sensor->name) + "'s link " + Quote(sensor->link),
-                     Quote(d.payload_hand.link));
+                     Quote(hand.link));
       }
+    };
+    if (!d.payload_hand.sensor.empty()) check_hand(d.payload_hand, "payload_hand", root_["payload_hand"]);
+    for (std::size_t i = 0; i < d.payload_hands.size(); ++i) {
+      check_hand(d.payload_hands[i], "payload_hands[" + std::to_string(i) + "]", root_["payload_hands"][i]);
     }
 
     std::set<std::string> section_names;
@@ -344,6 +351,12 @@ RobotModel LoadRobotModel(const std::string& name_or_path) {
   }
   model.robot = LoadUrdf(model.description.urdf);
   ModelChecker(source, root, model).Run();
+  // The single payload_hand map of a description is its first payload hand.
+  ModelDescription& d = model.description;
+  if (!d.payload_hand.sensor.empty()) {
+    d.payload_hands.insert(d.payload_hands.begin(), d.payload_hand);
+    d.payload_hand = HandDescription();
+  }
   return model;
 }
 

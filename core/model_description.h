@@ -76,14 +76,15 @@ struct ServoGains {
   }
 };
 
+/// A hand that can hold payloads, named by its wrist sensor.
 struct HandDescription {
-  std::string sensor;  ///< the wrist sensor of the hand that holds the payload
+  std::string sensor;  ///< the wrist sensor of the hand
   std::string link;    ///< the link payloads are welded to (hand or basket)
   Eigen::Vector3d basket = Eigen::Vector3d::Zero();  ///< basket centre in `link`'s frame [m]
 
   template <class A>
   void Visit(A& a) {
-    a("sensor", sensor, Doc("wrist sensor of the payload hand").Required());
+    a("sensor", sensor, Doc("wrist sensor of the payload hand (which also names the hand)").Required());
     a("link", link, Doc("link the payloads are held by").Required());
     a("basket", basket, Doc("where a payload sits, in that link's frame [m]"));
   }
@@ -95,7 +96,10 @@ struct ModelDescription {
   std::string imu_link;
   std::vector<FootDescription> feet;
   std::vector<SensorDescription> sensors;
-  HandDescription payload_hand;
+  /// The hands that can hold payloads; the first is the default hand. Read from `payload_hands`
+  /// and from the single `payload_hand` map (which, when given, comes first).
+  std::vector<HandDescription> payload_hands;
+  HandDescription payload_hand;  ///< as read; empty after loading (it is payload_hands[0] then)
   std::vector<SectionDescription> sections;
   std::vector<ServoGains> servos;
   std::map<std::string, double> initial_posture;  ///< joint → angle; others at 0
@@ -108,7 +112,8 @@ struct ModelDescription {
     a("imu_link", imu_link, Doc("link carrying the IMU (usually the pelvis)"));
     a("feet", feet, Doc("feet and their sole contact points").Required());
     a("sensors", sensors, Doc("6-axis F/T sensors at wrists and ankles").Required());
-    a("payload_hand", payload_hand, Doc("the hand that holds the basket"));
+    a("payload_hand", payload_hand, Doc("one payload hand: the first of payload_hands"));
+    a("payload_hands", payload_hands, Doc("the hands that can hold payloads, each with its basket point"));
     a("sections", sections, Doc("body sections for the MECoM resolver"));
     a("servos", servos, Doc("per-joint PD gains by joint-name pattern").Required());
     a("initial_posture", initial_posture, Doc("joint angles of the initial posture [rad]"));

@@ -5,39 +5,31 @@
 #include <string>
 #include <vector>
 
+#include "core/component_state.h"
 #include "core/types.h"
 
 namespace counterpoise {
 
-/// Per-run mutable state of a component; each component defines its own subclass.
-class ComponentState {
- public:
-  virtual ~ComponentState() = default;
-  template <class T>
-  T& As() { return dynamic_cast<T&>(*this); }
-  template <class T>
-  const T& As() const { return dynamic_cast<const T&>(*this); }
-};
-
 struct EstimatorInput {
   const WristSample& sample;
-  /// Ground truth: null unless the estimator says needs_ground_truth() (an oracle).
+  /// Ground truth: null unless the estimator's needs() say ground_truth (an oracle).
   const GroundTruth* truth = nullptr;
 };
 
 /// Built once from its validated config, then const; all per-run state lives in the object that
-/// AllocateState() returns, so one estimator can serve many runs and replays at once.
+/// AllocateState() returns, so one estimator can serve many runs, replays and hands at once: the
+/// host allocates one state per wrist sensor (run.wrist says which, e.g. to pick that hand's tool).
 class PayloadEstimator {
  public:
   virtual ~PayloadEstimator() = default;
 
-  virtual std::unique_ptr<ComponentState> AllocateState() const = 0;
+  virtual std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const = 0;
 
   /// Consumes one wrist sample; returns the estimate of the object held beyond the known tool.
   virtual PayloadEstimate Update(const EstimatorInput& input, ComponentState& state) const = 0;
 
-  /// True only for an oracle, which reads ground truth (and the run's manifest says so).
-  virtual bool needs_ground_truth() const { return false; }
+  /// What the estimator needs beyond the wrench and gravity (the host checks it before a run).
+  virtual Needs needs() const { return {}; }
 
   /// Extra trace columns, and their values for the current state.
   virtual std::vector<std::string> TraceColumns() const { return {}; }

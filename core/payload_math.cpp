@@ -1,6 +1,7 @@
 #include "core/payload_math.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 
 namespace counterpoise {
 namespace {
@@ -101,18 +102,25 @@ RigidBodyInertia CombineMasses(const RigidBodyInertia& hand, double object_mass,
   return link;
 }
 
-RigidBodyInertia ResolveTool(const ToolConfig& config, const PlantInfo* plant) {
+RigidBodyInertia ResolveTool(const ToolConfig& config, const PlantInfo* plant, std::size_t wrist) {
   RigidBodyInertia tool;
   if (config.source == "config") {
     tool.mass = config.mass;
     tool.com = config.com;
     tool.inertia = config.inertia_diagonal.asDiagonal();
-  } else if (config.source == "model" && plant != nullptr && !plant->wrist_tool_mass.empty()) {
-    tool.mass = plant->wrist_tool_mass.front();
-    tool.com = plant->wrist_tool_com.front();
-    tool.inertia = plant->wrist_tool_inertia.front();
+  } else if (config.source == "model" && plant != nullptr && wrist < plant->wrist_tool_mass.size()) {
+    tool.mass = plant->wrist_tool_mass[wrist];
+    tool.com = plant->wrist_tool_com[wrist];
+    tool.inertia = plant->wrist_tool_inertia[wrist];
   }
   return tool;
+}
+
+std::vector<RigidBodyInertia> ResolveTools(const ToolConfig& config, const PlantInfo* plant) {
+  const std::size_t wrists = plant != nullptr ? std::max<std::size_t>(1, plant->wrist_sensors.size()) : 1;
+  std::vector<RigidBodyInertia> tools;
+  for (std::size_t w = 0; w < wrists; ++w) tools.push_back(ResolveTool(config, plant, w));
+  return tools;
 }
 
 bool TareState::Feed(double t, const Wrench& compensated, double duration) {

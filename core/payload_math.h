@@ -96,9 +96,15 @@ struct ToolConfig {
   }
 };
 
-/// The tool a ToolConfig names: from `plant` (its wrist_tool_* of the first wrist sensor) for
-/// source "model" — nothing when the plant does not say (an offline log) — or from the config.
-RigidBodyInertia ResolveTool(const ToolConfig& config, const PlantInfo* plant);
+/// The tool a ToolConfig names beyond wrist sensor `wrist` (index into PlantInfo::wrist_sensors):
+/// from `plant` (its wrist_tool_* of that sensor) for source "model" — nothing when the plant does
+/// not say (an offline log) — or from the config.
+RigidBodyInertia ResolveTool(const ToolConfig& config, const PlantInfo* plant, std::size_t wrist);
+
+/// ResolveTool for every wrist sensor of `plant`, in its order; one entry (the tool of wrist 0)
+/// when the plant has no wrist sensor or there is no plant, so that a state for wrist 0 always
+/// finds its tool.
+std::vector<RigidBodyInertia> ResolveTools(const ToolConfig& config, const PlantInfo* plant);
 
 /// Running mean of the compensated wrench while a tare is under way; the bias it measured after.
 struct TareState {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "core/component_state.h"
 #include "core/random.h"
 #include "core/types.h"
 
@@ -25,16 +26,16 @@ struct PlantStatus {
   bool ok() const { return outcome == Outcome::kCompleted; }
 };
 
-/// One run of a plant: its per-run state (integrator, simulation state, sensor noise streams).
+/// One run of a plant: its per-run state (integrator, simulation state, sensor noise streams), the
+/// ComponentState that Plant::AllocateState() returns.
 ///
 /// The runner calls, once per control tick at t_k = k / control_rate:
 ///   AdvanceTo(t_k); Sense(); ...estimator and controller...; Command(cmd);
 /// How the plant gets to t_k is its own business: it may stop there, or integrate past it and
 /// sample its sensors from dense output; a command may take effect at once or one tick late, as on
 /// a real robot. Sense() and Truth() describe the plant at time().
-class PlantSimulation {
+class PlantSimulation : public ComponentState {
  public:
-  virtual ~PlantSimulation() = default;
 
   virtual double time() const = 0;
 
@@ -55,7 +56,7 @@ class PlantSimulation {
   virtual void AppendTrace(std::vector<double>* row) = 0;
 };
 
-/// A plant is built once from its config and is then immutable; Start() makes a run.
+/// A plant is built once from its config and is then immutable; AllocateState() makes a run.
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -69,8 +70,8 @@ class Plant {
   /// Names of the plant's own trace columns (ground truth is prefixed `true_`).
   virtual std::vector<std::string> TraceColumns() const = 0;
 
-  /// A new run from the initial state; sensor noise draws on substreams of `random`.
-  virtual std::unique_ptr<PlantSimulation> Start(const RandomStreams& random) const = 0;
+  /// A new run from the initial state; sensor noise draws on substreams of `*run.random`.
+  virtual std::unique_ptr<PlantSimulation> AllocateState(const RunContext& run) const = 0;
 };
 
 }  // namespace counterpoise

@@ -145,8 +145,8 @@ class Manifest {
         {"estimator", {{"type", config.estimator.type}, {"origin", config.estimator.entry->origin}}},
         {"controller", {{"type", config.controller.type}, {"origin", config.controller.entry->origin}}}};
     nlohmann::json oracles = nlohmann::json::array();
-    if (c.estimator->needs_ground_truth()) oracles.push_back("estimator." + config.estimator.type);
-    if (c.controller->needs_ground_truth()) oracles.push_back("controller." + config.controller.type);
+    if (c.estimator->needs().ground_truth) oracles.push_back("estimator." + config.estimator.type);
+    if (c.controller->needs().ground_truth) oracles.push_back("controller." + config.controller.type);
     json_["ground_truth_used_by"] = oracles;
     json_["start_time"] = IsoTime(std::chrono::system_clock::now());
   }
@@ -181,8 +181,12 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   const auto wall_start = std::chrono::steady_clock::now();
   try {
     RandomStreams random(config.seed);
-    std::unique_ptr<PlantSimulation> sim = c.plant->Start(random);
+    std::unique_ptr<PlantSimulation> sim = c.plant->AllocateState(RunContext{&random});
 
+    // One estimator state and estimate per wrist sensor; the first hand's trace columns keep their
+    // plain names, each further hand's are suffixed with its sensor's name.
+    const std::size_t wrists = info.wrist_sensors.size();
+    const std::size_t estimated = std::max<std::size_t>(1, wrists);  // a state even without a wrist: its columns
     std::vector<std::string> columns = {"t", "zmp_x", "zmp_y", "zmp_fz"};
     for (const auto& joint : info.joint_names) columns.push_back("q_" + joint);
     for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "wrist_nonfinite",
@@ -192,6 +196,13 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     for (const auto& name : c.plant->TraceColumns()) columns.push_back(name);
     for (const auto& name : c.estimator->TraceColumns()) columns.push_back("est_" + name);
     for (const auto& name : c.controller->TraceColumns()) columns.push_back("ctrl_" + name);
+    for (std::size_t w = 1; w < wrists; ++w) {
+      const std::string suffix = "_" + info.wrist_sensors[w];
+      for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid"}) {
+        columns.push_back(name + suffix);
+      }
+      for (const auto& name : c.estimator->TraceColumns()) columns.push_back("est_" + name + suffix);
+    }
     Trace trace(columns);
     auto trace_csv = std::make_unique<CsvWriter>(folder.TemporaryPath("trace.csv"), columns);
     std::vector<std::unique_ptr<CsvWriter>> wrist_csv;
@@ -202,17 +213,22 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       }
     }
 
-    const bool truth_needed = c.estimator->needs_ground_truth() || c.controller->needs_ground_truth();
+    const bool truth_needed = c.estimator->needs().ground_truth || c.controller->needs().ground_truth;
     const double dt = 1.0 / config.control_rate;
     const long ticks = std::lround(config.duration * config.control_rate);
     PlantStatus status = sim->AdvanceTo(0.0);
     SensorSnapshot sensors = sim->Sense();
-    SensorScreen screen;
+    SensorScreen screen(wrists);
     screen.Repair(&sensors);
-    std::unique_ptr<ComponentState> estimator_state = c.estimator->AllocateState();
-    std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(sensors);
+    std::vector<std::unique_ptr<ComponentState>> estimator_states;
+    for (std::size_t w = 0; w < estimated; ++w) {
+      estimator_states.push_back(c.estimator->AllocateState(RunContext{&random, &sensors, static_cast<int>(w)}));
+    }
+    std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(RunContext{&random, &sensors});
     std::vector<double> row, wrist_row;
-    PayloadEstimate estimate;
+    std::vector<PayloadEstimate> estimates(estimated);
+    const std::vector<PayloadEstimate> no_estimates;
+    const std::vector<PayloadEstimate>& controller_estimates = wrists > 0 ? estimates : no_estimates;
     JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
     auto last_progress = wall_start;
 
@@ -229,15 +245,19 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       if (truth_needed || log_row) truth = sim->Truth();
       const GroundTruth* oracle = truth_needed ? &truth : nullptr;
 
-      if (!sensors.wrists.empty()) {
-        screen.UpdateEstimate(*c.estimator, EstimatorInput{sensors.wrists.front(), oracle}, *estimator_state, &estimate);
-        if (const char* bad = FirstNonFinite(estimate)) {
-          status = {Outcome::kNumericalFailure, t, std::string("non-finite ") + bad +
-                                                       " of the payload estimate from estimator " + config.estimator.type};
-          break;
-        }
+      CP_CHECK(sensors.wrists.size() == wrists, "a plant senses each of its wrist sensors at every tick");
+      const char* bad = nullptr;
+      for (std::size_t w = 0; w < wrists && bad == nullptr; ++w) {
+        screen.UpdateEstimate(*c.estimator, EstimatorInput{sensors.wrists[w], oracle}, *estimator_states[w],
+                              &estimates[w], w);
+        bad = FirstNonFinite(estimates[w]);
       }
-      c.controller->Update(ControllerInput{sensors, estimate, oracle}, *controller_state, &command);
+      if (bad != nullptr) {
+        status = {Outcome::kNumericalFailure, t, std::string("non-finite ") + bad +
+                                                     " of the payload estimate from estimator " + config.estimator.type};
+        break;
+      }
+      c.controller->Update(ControllerInput{sensors, controller_estimates, oracle}, *controller_state, &command);
       if (const std::string bad = FirstNonFinite(command, info); !bad.empty()) {
         status = {Outcome::kNumericalFailure, t, "non-finite " + bad + " from controller " +
                                                      config.controller.type};
@@ -254,16 +274,23 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         row.push_back(sensors.zmp.position.y());
         row.push_back(sensors.zmp.normal_force);
         for (int i = 0; i < sensors.joints.q.size(); ++i) row.push_back(sensors.joints.q[i]);
-        row.push_back(estimate.mass);
-        for (int i = 0; i < 3; ++i) row.push_back(estimate.com[i]);
-        row.push_back(estimate.valid ? 1.0 : 0.0);
+        auto append_estimate = [&row](const PayloadEstimate& estimate) {
+          row.push_back(estimate.mass);
+          for (int i = 0; i < 3; ++i) row.push_back(estimate.com[i]);
+          row.push_back(estimate.valid ? 1.0 : 0.0);
+        };
+        append_estimate(estimates.front());
         const ScreenCounts& counts = screen.counts();
         for (long n : {counts.wrist_nonfinite, counts.wrist_stale, counts.wrist_saturated, counts.sensor_repairs}) {
           row.push_back(static_cast<double>(n));
         }
         sim->AppendTrace(&row);
-        c.estimator->AppendTrace(*estimator_state, &row);
+        c.estimator->AppendTrace(*estimator_states.front(), &row);
         c.controller->AppendTrace(*controller_state, &row);
+        for (std::size_t w = 1; w < wrists; ++w) {
+          append_estimate(estimates[w]);
+          c.estimator->AppendTrace(*estimator_states[w], &row);
+        }
         trace.Append(row);
         trace_csv->Write(row);
       }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/errors.h"
+
 namespace counterpoise {
 
 namespace {
@@ -54,16 +56,17 @@ void SensorScreen::Repair(SensorSnapshot* s) {
   }
 }
 
-SampleVerdict SensorScreen::Screen(const WristSample& s) {
+SampleVerdict SensorScreen::Screen(const WristSample& s, std::size_t wrist) {
+  CP_CHECK(wrist < last_t_.size(), "the screen was made for every wrist sensor");
   if (!Finite(s)) {
     ++counts_.wrist_nonfinite;
     return SampleVerdict::kNonFinite;
   }
   // A sample measured no later than the one before is a packet delivered again (equal readings
   // with fresh time stamps are not: a quantized sensor under a still load repeats its values).
-  const bool stale = has_sample_ && s.t <= last_t_;
-  last_t_ = std::max(last_t_, s.t);
-  has_sample_ = true;
+  const bool stale = has_sample_[wrist] && s.t <= last_t_[wrist];
+  last_t_[wrist] = std::max(last_t_[wrist], s.t);
+  has_sample_[wrist] = 1;
   if (s.saturated) {
     ++counts_.wrist_saturated;
     return SampleVerdict::kSaturated;
@@ -76,15 +79,14 @@ SampleVerdict SensorScreen::Screen(const WristSample& s) {
 }
 
 void SensorScreen::UpdateEstimate(const PayloadEstimator& estimator, const EstimatorInput& input,
-                                  ComponentState& state, PayloadEstimate* estimate) {
-  switch (Screen(input.sample)) {
+                                  ComponentState& state, PayloadEstimate* estimate, std::size_t wrist) {
+  switch (Screen(input.sample, wrist)) {
     case SampleVerdict::kUsable:
       *estimate = estimator.Update(input, state);
       break;
     case SampleVerdict::kSaturated:
       // A clipped wrench says only that the load is at least this heavy: nothing to trust.
       estimate->valid = false;
-      estimate->confidence = 0.0;
       break;
     case SampleVerdict::kNonFinite:
     case SampleVerdict::kStale:

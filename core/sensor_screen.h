@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "core/payload_estimator.h"
 #include "core/types.h"
@@ -24,19 +25,22 @@ struct ScreenCounts {
   long zmp_invalid = 0;       ///< ZMP readings that were not finite
 };
 
-/// Per-run state of the screen (the last good readings).
+/// Per-run state of the screen (the last good readings), for a plant with `wrists` wrist sensors.
 class SensorScreen {
  public:
+  explicit SensorScreen(std::size_t wrists = 1) : last_t_(wrists, 0.0), has_sample_(wrists, 0) {}
+
   /// Repairs a snapshot's joint and IMU readings in place (see the file comment).
   void Repair(SensorSnapshot* s);
 
-  /// The verdict on a wrist sample; remembers its time to recognise the next one as stale.
-  SampleVerdict Screen(const WristSample& s);
+  /// The verdict on a sample of wrist sensor `wrist`; remembers its time to recognise that
+  /// sensor's next one as stale.
+  SampleVerdict Screen(const WristSample& s, std::size_t wrist = 0);
 
-  /// One estimator update behind the screen. `estimate` is the last estimate on entry and the
-  /// current one on return.
+  /// One estimator update behind the screen, for wrist sensor `wrist`. `estimate` is the last
+  /// estimate on entry and the current one on return.
   void UpdateEstimate(const PayloadEstimator& estimator, const EstimatorInput& input, ComponentState& state,
-                      PayloadEstimate* estimate);
+                      PayloadEstimate* estimate, std::size_t wrist = 0);
 
   const ScreenCounts& counts() const { return counts_; }
 
@@ -44,8 +48,8 @@ class SensorScreen {
   Eigen::VectorXd q_, qd_;
   ImuSample imu_;
   bool has_joints_ = false, has_imu_ = false;
-  double last_t_ = 0.0;
-  bool has_sample_ = false;
+  std::vector<double> last_t_;   // per wrist sensor
+  std::vector<char> has_sample_;  // per wrist sensor
   ScreenCounts counts_;
 };
 

@@ -81,9 +81,6 @@ struct PayloadEstimate {
   bool has_inertia = false;
   Eigen::Vector3i com_observed = Eigen::Vector3i::Zero();  ///< 1 where that CoM axis was observed
   bool valid = false;
-  /// Covariance of (mass, com_x, com_y, com_z); zero when the estimator gives none.
-  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
-  double confidence = 0.0;  ///< in [0, 1]: how much the estimator trusts this estimate
 };
 
 /// Everything a plant's sensors report at one control tick. No ground truth in here.
@@ -93,10 +90,17 @@ struct SensorSnapshot {
   ImuSample imu;
   std::vector<ForceTorqueSample> force_torque;  ///< one per sensor, order of PlantInfo
   Zmp zmp;                                      ///< measured ZMP, foot masses compensated
-  std::vector<WristSample> wrists;              ///< one per wrist sensor, order of PlantInfo
+  std::vector<WristSample> wrists;              ///< one per wrist sensor, order of PlantInfo::wrist_sensors
 
   /// The reading of a named F/T sensor; throws std::out_of_range if there is none.
   const ForceTorqueSample& ForceTorque(const std::string& name) const;
+};
+
+/// What one payload hand truly holds.
+struct HandTruth {
+  double payload_mass = 0.0;                              ///< held payload beyond the tool [kg]
+  Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  ///< in the wrist-sensor frame
+  Eigen::Vector3d basket = Eigen::Vector3d::Zero();       ///< where payloads sit, world [m]
 };
 
 /// Ground truth, for evaluation and logging only. Never handed to estimators or controllers, except
@@ -105,13 +109,13 @@ struct GroundTruth {
   Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< whole-body CoM, held payload included
   Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  ///< from contact forces
   Eigen::Vector3d base_position = Eigen::Vector3d::Zero();
-  double payload_mass = 0.0;                              ///< held payload beyond the tool [kg]
-  Eigen::Vector3d payload_com = Eigen::Vector3d::Zero();  ///< in the wrist-sensor frame
+  std::vector<HandTruth> hands;  ///< one per wrist sensor, order of PlantInfo::wrist_sensors
 };
 
-/// A scheduled change of what the hand holds (the metrics need the schedule).
+/// A scheduled change of what a hand holds (the metrics need the schedule).
 struct PayloadEventInfo {
   std::string name;
+  int hand = 0;           ///< which wrist sensor's hand, index into PlantInfo::wrist_sensors
   double time = 0.0;      ///< start [s]
   double duration = 0.0;  ///< how long the weight takes to pass between the hand and the basket [s]
   double mass = 0.0;      ///< [kg]
@@ -122,7 +126,8 @@ struct PayloadEventInfo {
 struct PlantInfo {
   std::vector<std::string> joint_names;           ///< actuated joints
   std::vector<std::string> force_torque_sensors;  ///< F/T sensor names
-  std::vector<std::string> wrist_sensors;         ///< subset used for payload estimation
+  /// The payload hands' wrist sensors: each has its own wrist log, estimator state and estimate.
+  std::vector<std::string> wrist_sensors;
   Eigen::VectorXd initial_q;                      ///< initial posture, order of joint_names
   double gravity = 9.81;                          ///< magnitude [m/s²]
   std::vector<PayloadEventInfo> payload_events;   ///< in time order

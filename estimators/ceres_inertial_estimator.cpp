@@ -242,7 +242,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
   using Config = CeresInertialConfig;
 
   CeresInertialEstimator(const Config& config, const BuildContext& context)
-      : config_(config), tool_(ResolveTool(config.tool, context.plant)) {
+      : config_(config), tools_(ResolveTools(config.tool, context.plant)) {
     weight_ << Eigen::Vector3d::Constant(1.0 / config.force_sigma), Eigen::Vector3d::Constant(1.0 / config.torque_sigma);
     if (config.robust_loss == "huber") loss_ = std::make_shared<ceres::HuberLoss>(config.robust_scale);
     if (config.robust_loss == "cauchy") loss_ = std::make_shared<ceres::CauchyLoss>(config.robust_scale);
@@ -274,12 +274,21 @@ class CeresInertialEstimator final : public PayloadEstimator {
     long solves = 0, restarts = 0, transients = 0;
     int iterations = 0;
     bool bias_separable = true;
+    Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();  // of (m, c), from the last fit
+    RigidBodyInertia tool;  // the known part beyond this state's wrist sensor
     TareState tare;
     PayloadEstimate estimate;
   };
 
-  std::unique_ptr<ComponentState> AllocateState() const override {
+  Needs needs() const override {
+    Needs n;
+    n.motion = true;
+    return n;
+  }
+
+  std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
     auto state = std::make_unique<State>();
+    state->tool = tools_.at(static_cast<std::size_t>(run.wrist));
     state->com_held = config_.com_prior;
     return state;
   }
@@ -287,8 +296,8 @@ class CeresInertialEstimator final : public PayloadEstimator {
   PayloadEstimate Update(const EstimatorInput& input, ComponentState& base) const override {
     State& st = base.As<State>();
     WristSample s = input.sample;
-    if (st.tare.Feed(s.t, CompensateTool(s, tool_, Wrench{}), config_.tool.tare_duration)) return st.estimate;
-    s.wrench = CompensateTool(s, tool_, st.tare.bias);
+    if (st.tare.Feed(s.t, CompensateTool(s, st.tool, Wrench{}), config_.tool.tare_duration)) return st.estimate;
+    s.wrench = CompensateTool(s, st.tool, st.tare.bias);
 
     bool solve_now = false;
     if (st.has_solution) {
@@ -405,7 +414,6 @@ class CeresInertialEstimator final : public PayloadEstimator {
     st.has_solution = summary.IsSolutionUsable() && std::isfinite(st.mass_com[0]);
     if (!st.has_solution) {
       st.estimate.valid = false;
-      st.estimate.confidence = 0.0;
       return;
     }
     FillEstimate(st);
@@ -414,7 +422,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
     st.anchored = true;
     if (st.gravity_observed) {
       const Eigen::Vector3d& d = st.load_axis;
-      const double along_std = std::sqrt(std::max(0.0, d.dot(st.estimate.covariance.bottomRightCorner<3, 3>() * d)));
+      const double along_std = std::sqrt(std::max(0.0, d.dot(st.covariance.bottomRightCorner<3, 3>() * d)));
       if (along_std < config_.observable_std) st.com_held = st.estimate.com;
     }
   }
@@ -435,7 +443,6 @@ class CeresInertialEstimator final : public PayloadEstimator {
     ++st.restarts;
     if (static_cast<int>(st.window.size()) < config_.min_samples) {
       st.estimate.valid = false;
-      st.estimate.confidence = 0.0;
     }
   }
 
@@ -554,7 +561,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
     PayloadEstimate& e = st.estimate;
     e.mass = p.mass;
     e.com = p.com;
-    e.covariance = cov.topLeftCorner<4, 4>();
+    st.covariance = cov.topLeftCorner<4, 4>();
     e.has_inertia = config_.estimate_inertia;
     e.inertia = config_.estimate_inertia ? InertiaFromVector(p.inertia) : Eigen::Matrix3d::Zero();
     // The covariance is the data's and the weak prior's; an axis held along the load axis is not
@@ -566,12 +573,10 @@ class CeresInertialEstimator final : public PayloadEstimator {
     }
     st.bias_separable = !config_.estimate_bias || std::sqrt(std::max(0.0, cov(0, 0))) < config_.bias_mass_std;
     e.valid = st.bias_separable;
-    const double mass_std = std::sqrt(std::max(0.0, cov(0, 0)));
-    e.confidence = e.valid ? 1.0 / (1.0 + mass_std / 0.01) : 0.0;
   }
 
   Config config_;
-  RigidBodyInertia tool_;
+  std::vector<RigidBodyInertia> tools_;  // one per wrist sensor
   Vector6 weight_;
   std::shared_ptr<ceres::LossFunction> loss_;
 };

@@ -12,13 +12,12 @@ class NoneEstimator final : public PayloadEstimator {
   };
   explicit NoneEstimator(const Config&) {}
 
-  std::unique_ptr<ComponentState> AllocateState() const override {
+  std::unique_ptr<ComponentState> AllocateState(const RunContext&) const override {
     return std::make_unique<ComponentState>();
   }
   PayloadEstimate Update(const EstimatorInput&, ComponentState&) const override {
     PayloadEstimate estimate;
     estimate.valid = true;  // a confident "nothing": augmentation adds no mass
-    estimate.confidence = 1.0;
     return estimate;
   }
 };

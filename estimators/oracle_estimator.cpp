@@ -13,20 +13,30 @@ class OracleEstimator final : public PayloadEstimator {
   };
   explicit OracleEstimator(const Config&) {}
 
-  bool needs_ground_truth() const override { return true; }
-
-  std::unique_ptr<ComponentState> AllocateState() const override {
-    return std::make_unique<ComponentState>();
+  Needs needs() const override {
+    Needs n;
+    n.ground_truth = true;
+    return n;
   }
 
-  PayloadEstimate Update(const EstimatorInput& input, ComponentState&) const override {
+  struct State : ComponentState {
+    std::size_t wrist = 0;  // whose hand's truth to report
+  };
+
+  std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
+    auto state = std::make_unique<State>();
+    state->wrist = static_cast<std::size_t>(run.wrist);
+    return state;
+  }
+
+  PayloadEstimate Update(const EstimatorInput& input, ComponentState& base) const override {
     PayloadEstimate e;
-    if (input.truth == nullptr) return e;  // not valid: nothing to read
-    e.mass = input.truth->payload_mass;
-    e.com = input.truth->payload_com;
+    const std::size_t wrist = base.As<State>().wrist;
+    if (input.truth == nullptr || wrist >= input.truth->hands.size()) return e;  // not valid: nothing to read
+    e.mass = input.truth->hands[wrist].payload_mass;
+    e.com = input.truth->hands[wrist].payload_com;
     e.com_observed = Eigen::Vector3i::Ones();
     e.valid = true;
-    e.confidence = 1.0;
     return e;
   }
 };

@@ -2,8 +2,7 @@
 //
 // From one static pose only the CoM component perpendicular to gravity is observable (eq. 7 gives
 // exactly that part); the component along gravity comes from a configured prior. A moving average
-// filters the wrench, and a motion detector lowers the confidence of estimates taken while the
-// wrist accelerates or turns (eq. 6 then uses g − a, but ignores the rotational terms).
+// filters the wrench; while the wrist moves, eq. 6 uses g − a (the rotational terms are ignored).
 #include <cmath>
 #include <vector>
 
@@ -13,28 +12,12 @@
 namespace counterpoise {
 namespace {
 
-struct MotionDetectorConfig {
-  double accel = 0.3;
-  double omega = 0.2;
-  double alpha = 2.0;
-  double confidence = 0.2;
-
-  template <class A>
-  void Visit(A& a) {
-    a("accel", accel, Doc("|a| above this counts as moving [m/s²]").Greater(0));
-    a("omega", omega, Doc("|ω| above this counts as moving [rad/s]").Greater(0));
-    a("alpha", alpha, Doc("|α| above this counts as moving [rad/s²]").Greater(0));
-    a("confidence", confidence, Doc("confidence of an estimate taken while moving").Min(0).Max(1));
-  }
-};
-
 struct StaticWrenchConfig {
   int filter_window = 50;
   bool use_acceleration = true;
   Eigen::Vector3d com_prior = Eigen::Vector3d::Zero();
   double min_mass = 0.05;
   ToolConfig tool;
-  MotionDetectorConfig motion;
 
   template <class A>
   void Visit(A& a) {
@@ -47,7 +30,6 @@ struct StaticWrenchConfig {
           "from here [m, sensor frame]"));
     a("min_mass", min_mass, Doc("below this mass the CoM is not computed (reported as the prior) [kg]").Min(0));
     a("tool", tool, Doc("the known hand and basket beyond the sensor"));
-    a("motion", motion, Doc("motion detector"));
   }
 };
 
@@ -56,20 +38,21 @@ class StaticWrenchEstimator final : public PayloadEstimator {
   using Config = StaticWrenchConfig;
 
   StaticWrenchEstimator(const Config& config, const BuildContext& context)
-      : config_(config), tool_(ResolveTool(config.tool, context.plant)) {}
+      : config_(config), tools_(ResolveTools(config.tool, context.plant)) {}
 
   struct State : ComponentState {
     std::vector<Eigen::Matrix<double, 9, 1>> ring;  // wrench (6) and total acceleration (3)
     Eigen::Matrix<double, 9, 1> sum = Eigen::Matrix<double, 9, 1>::Zero();
     std::size_t next = 0, count = 0;
     long updates = 0;
+    RigidBodyInertia tool;  // the known part beyond this state's wrist sensor
     TareState tare;
-    bool moving = false;
     PayloadEstimate last;
   };
 
-  std::unique_ptr<ComponentState> AllocateState() const override {
+  std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
     auto state = std::make_unique<State>();
+    state->tool = tools_.at(static_cast<std::size_t>(run.wrist));
     state->ring.assign(static_cast<std::size_t>(config_.filter_window), Eigen::Matrix<double, 9, 1>::Zero());
     return state;
   }
@@ -77,8 +60,8 @@ class StaticWrenchEstimator final : public PayloadEstimator {
   PayloadEstimate Update(const EstimatorInput& input, ComponentState& base) const override {
     State& st = base.As<State>();
     const WristSample& s = input.sample;
-    if (st.tare.Feed(s.t, CompensateTool(s, tool_, Wrench{}), config_.tool.tare_duration)) return st.last;
-    const Wrench w = CompensateTool(s, tool_, st.tare.bias);
+    if (st.tare.Feed(s.t, CompensateTool(s, st.tool, Wrench{}), config_.tool.tare_duration)) return st.last;
+    const Wrench w = CompensateTool(s, st.tool, st.tare.bias);
     const bool motion = s.has_motion && config_.use_acceleration;
     Eigen::Matrix<double, 9, 1> x;
     x << w.force, w.torque, motion ? Eigen::Vector3d(s.gravity - s.accel) : s.gravity;
@@ -116,29 +99,17 @@ class StaticWrenchEstimator final : public PayloadEstimator {
     const bool falling = total.norm() < 1.0;
     if (falling) e.mass = 0.0;
     e.valid = st.count == ring.size() && !falling;
-    st.moving = s.has_motion && (s.accel.norm() > config_.motion.accel || s.omega.norm() > config_.motion.omega ||
-                                 s.alpha.norm() > config_.motion.alpha);
-    e.confidence = e.valid ? (st.moving ? config_.motion.confidence : 1.0) : 0.0;
-    // Covariance from the spread the filter averages over is not tracked: zero (none given).
     st.last = e;
     return e;
   }
 
-  std::vector<std::string> TraceColumns() const override { return {"moving", "confidence"}; }
-  void AppendTrace(const ComponentState& base, std::vector<double>* row) const override {
-    const State& st = base.As<State>();
-    row->push_back(st.moving ? 1.0 : 0.0);
-    row->push_back(st.last.confidence);
-  }
-
  private:
   Config config_;
-  RigidBodyInertia tool_;
+  std::vector<RigidBodyInertia> tools_;  // one per wrist sensor
 };
 
 COUNTERPOISE_REGISTER_ESTIMATOR(StaticWrenchEstimator, "static_wrench",
-                                "eq. 6-7 of the paper on the filtered wrist wrench, tool compensated, "
-                                "with a motion detector");
+                                "eq. 6-7 of the paper on the filtered wrist wrench, tool compensated");
 
 }  // namespace
 }  // namespace counterpoise

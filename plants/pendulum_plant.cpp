@@ -210,8 +210,9 @@ class PendulumPlant final : public Plant {
             "true_base_x", "true_base_z", "true_ankle_torque"};
   }
 
-  std::unique_ptr<PlantSimulation> Start(const RandomStreams& random) const override {
-    return std::make_unique<PendulumSimulation>(*this, random);
+  std::unique_ptr<PlantSimulation> AllocateState(const RunContext& run) const override {
+    CP_CHECK(run.random != nullptr, "a plant's run draws its sensor noise from the run's random streams");
+    return std::make_unique<PendulumSimulation>(*this, *run.random);
   }
 
   static constexpr double kGravity = 9.81;

@@ -21,13 +21,6 @@
 namespace counterpoise::cli {
 namespace {
 
-// Estimators that read only the static columns (they use motion when a log has it). Every other
-// estimator, plugins included, needs the motion columns.
-bool NeedsMotion(const std::string& type) {
-  static const std::set<std::string> kStaticOnly = {"none", "static_wrench"};
-  return kStaticOnly.count(type) == 0;
-}
-
 bool HasKey(const ComponentEntry<PayloadEstimator>& entry, const std::string& key) {
   for (const auto& k : entry.list_keys()) {
     if (k.key == key) return true;
@@ -246,11 +239,11 @@ Score ScoreCase(const Case& c, const std::vector<WristSample>& samples, const Re
     while (si < samples.size() && samples[si].t < te.t) ++si;
     if (te.t < c.eval_from || te.t > c.eval_to) continue;
     const GroundTruth gt = truth.At(te.t);
-    const double err = te.estimate.valid ? std::abs(te.estimate.mass - gt.payload_mass) : INFINITY;
+    const double err = te.estimate.valid ? std::abs(te.estimate.mass - gt.hands.front().payload_mass) : INFINITY;
     max_kg = std::max(max_kg, err);
-    if (gt.payload_mass > 0) max_pct = std::max(max_pct, 100.0 * err / gt.payload_mass);
-    if (gt.payload_mass > 0) {
-      Eigen::Vector3d d = te.estimate.com - gt.payload_com;
+    if (gt.hands.front().payload_mass > 0) max_pct = std::max(max_pct, 100.0 * err / gt.hands.front().payload_mass);
+    if (gt.hands.front().payload_mass > 0) {
+      Eigen::Vector3d d = te.estimate.com - gt.hands.front().payload_com;
       if (!c.full_com && si < samples.size()) {
         const Eigen::Vector3d down = samples[si].gravity.normalized();
         d -= down * down.dot(d);
@@ -261,14 +254,14 @@ Score ScoreCase(const Case& c, const std::vector<WristSample>& samples, const Re
   }
   if (any) {
     score.mass_error_kg = max_kg;
-    if (truth.At(c.eval_from).payload_mass > 0) {
+    if (truth.At(c.eval_from).hands.front().payload_mass > 0) {
       score.mass_error_pct = max_pct;
       score.com_error_mm = max_com;
     }
   }
   if (c.change >= 0) {
     // The mass held after the change: the truth once the window to score has begun.
-    const double m_new = truth.At(c.eval_from).payload_mass;
+    const double m_new = truth.At(c.eval_from).hands.front().payload_mass;
     const double tol = m_new > 0 ? 0.02 * m_new : 0.02;
     double last_bad = c.change;
     bool seen = false;
@@ -396,10 +389,10 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
   commands->push_back({estimate, [e] {
     const auto estimator = BuildEstimator(e->estimator, e->overrides, {}, nullptr);
     CheckEstimateOutput(e->out, e->log, e->force);
-    if (estimator->needs_ground_truth()) {
+    if (estimator->needs().ground_truth) {
       throw InputError("--estimator " + e->estimator + ": it reads ground truth, which a recorded log does not have");
     }
-    const WristLog log = ReadWristLog(e->log, NeedsMotion(e->estimator));
+    const WristLog log = ReadWristLog(e->log, estimator->needs().motion);
     const ReplayResult replay = ReplayWristLog(*estimator, log.samples, nullptr);
     WriteEstimates(e->out, replay.estimates);
     std::cerr << "counterpoise: " << log.samples.size() << " samples estimated, " << log.dropouts

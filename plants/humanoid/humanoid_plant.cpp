@@ -34,6 +34,7 @@ struct PayloadEventConfig {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   std::string action = "load";
   double duration = 0.5;
+  std::string hand;
 
   template <class A>
   void Visit(A& a) {
@@ -44,6 +45,7 @@ struct PayloadEventConfig {
     a("action", action, Doc("put in or take out").OneOf({"load", "unload"}).Required());
     a("duration", duration,
       Doc("how long its weight takes to pass between the placing hand and the basket; 0: at once [s]").Min(0));
+    a("hand", hand, Doc("the payload hand it goes into, by wrist sensor (empty: the first of hands)"));
   }
 };
 
@@ -133,6 +135,7 @@ struct HumanoidConfig {
   double sphere_radius = 0.01;
   StictionContactConfig contact = HardFloor();
   std::vector<ServoGains> servos;
+  std::vector<std::string> hands;
   std::vector<PayloadEventConfig> payloads;
   PushConfig push;
   HumanoidNoiseConfig noise;
@@ -156,7 +159,10 @@ struct HumanoidConfig {
     a("sphere_radius", sphere_radius, Doc("radius of the contact spheres at the sole points [m]").Greater(0));
     a("contact", contact, Doc("sole contact with stiction (docs/contact.md)"));
     a("servos", servos, Doc("servo gains that take precedence over the model's, by joint-name pattern"));
-    a("payloads", payloads, Doc("objects put into and taken out of the basket"));
+    a("hands", hands,
+      Doc("the model's payload hands in use, by wrist sensor: each has its own wrist log and estimate, "
+          "and its place in the augmented CoM (empty: the model's first payload hand)"));
+    a("payloads", payloads, Doc("objects put into and taken out of the baskets"));
     a.Check(CheckSchedule(payloads).empty(), "payloads", CheckSchedule(payloads));
     a("push", push, Doc("an external force on the pelvis"));
     a("noise", noise, Doc("sensor noise"));
@@ -280,6 +286,7 @@ struct PayloadTimeline {
 
 struct PayloadBody {
   std::string name;
+  std::size_t hand = 0;  // index into the plant's hands
   double mass = 0;
   Vec3 station{0};  // in the basket link's frame
   // A Free mobilizer on the basket link, so that an object in the basket is part of the tree
@@ -334,6 +341,13 @@ struct Sensor {
   Transform X_BS;             // sensor frame in that body
 };
 
+// A payload hand in use: its wrist sensor and where its payloads sit.
+struct PayloadHand {
+  int sensor = -1;  // index into sensors_
+  SimTK::MobilizedBody basket_body;
+  Vec3 basket_point{0};  // in the basket link's frame
+};
+
 struct Foot {
   int link = -1;
   int sensor = -1;            // index into sensors_
@@ -381,7 +395,7 @@ class HumanoidSimulation final : public PlantSimulation {
   double last_command_time_ = -1.0;
   SimTK::Vector_<SimTK::SpatialVec> reactions_;
   Eigen::Vector3d initial_feet_[2];
-  std::optional<WristKinematics> wrist_kinematics_;  // built at the first Sense()
+  std::vector<std::optional<WristKinematics>> wrist_kinematics_;  // per hand, built at the first Sense()
 };
 
 class HumanoidPlant final : public Plant {
@@ -470,30 +484,7 @@ class HumanoidPlant final : public Plant {
     }
     contact_ = std::make_unique<StictionContact>(system_, spheres, config.contact);
 
-    // Payload bodies, out of the basket (floating, weightless) until an event puts them in.
-    const int basket_link = robot.FindLink(desc.payload_hand.link);
-    basket_body_ = link_body_[basket_link];
-    basket_point_ = ToSimTK(desc.payload_hand.basket);
-    for (std::size_t sensor = 0; sensor < sensors_.size(); ++sensor) {
-      if (sensors_[sensor].name == desc.payload_hand.sensor) payload_sensor_ = static_cast<int>(sensor);
-    }
-    for (const auto& e : config.payloads) {
-      auto it = std::find_if(payloads_.begin(), payloads_.end(), [&](const PayloadBody& p) { return p.name == e.name; });
-      if (it == payloads_.end()) {
-        PayloadBody p;
-        p.name = e.name;
-        p.mass = e.mass;
-        p.station = basket_point_ + ToSimTK(e.position);
-        const double r = 0.04;  // a small solid ball: its own inertia hardly matters
-        SimTK::Body::Rigid body(SimTK::MassProperties(e.mass, Vec3(0), e.mass * SimTK::UnitInertia::sphere(r)));
-        p.body = SimTK::MobilizedBody::Free(basket_body_, Transform(p.station), body, Transform());
-        gravity_.setDefaultBodyIsExcluded(p.body.getMobilizedBodyIndex(), true);
-        payloads_.push_back(p);
-        it = payloads_.end() - 1;
-      }
-      it->timeline.push_back({e.time, e.duration, e.action == "load"});
-      info_.payload_events.push_back({e.name, e.time, e.duration, it->mass, e.action == "load"});
-    }
+    AddPayloads(config);
     SimTK::Force::Custom(forces_, new SupportForce(&payloads_, kGravity));
     for (std::size_t i = 0; i < config.faults.bump.size(); ++i) AddBump(config.faults.bump[i], i);
 
@@ -525,11 +516,11 @@ class HumanoidPlant final : public Plant {
     for (int j : robot.actuated) info_.joint_names.push_back(robot.joints[j].name);
     for (const auto& s : sensors_) info_.force_torque_sensors.push_back(s.name);
     faults_.emplace(config.faults, FaultSignals(), "plant.simbody_humanoid.faults");
-    if (payload_sensor_ >= 0) info_.wrist_sensors.push_back(sensors_[payload_sensor_].name);
     info_.initial_q = initial_q_;
     info_.gravity = kGravity;
-    if (payload_sensor_ >= 0) {
-      const Sensor& sensor = sensors_[payload_sensor_];
+    for (const PayloadHand& hand : hands_) {
+      const Sensor& sensor = sensors_[hand.sensor];
+      info_.wrist_sensors.push_back(sensor.name);
       const RigidBodyInertia tool = CalcDistalInertia(robot, sensor.link, ToPose(sensor.X_BS), initial_q_);
       info_.wrist_tool_mass.push_back(tool.mass);
       info_.wrist_tool_com.push_back(tool.com);
@@ -541,16 +532,25 @@ class HumanoidPlant final : public Plant {
   const RobotModel* robot_model() const override { return &model_; }
 
   std::vector<std::string> TraceColumns() const override {
-    return {"true_com_x",          "true_com_y",          "true_com_z",        "true_zmp_x",
+    std::vector<std::string> columns = {"true_com_x",          "true_com_y",          "true_com_z",        "true_zmp_x",
             "true_zmp_y",          "true_pelvis_x",       "true_pelvis_y",     "true_pelvis_z",
             "true_payload_mass",   "true_payload_com_x",  "true_payload_com_y", "true_payload_com_z",
             "true_basket_x",       "true_basket_y",       "true_foot_left_x",  "true_foot_left_y",
             "true_foot_right_x",   "true_foot_right_y",   "ankle_fz_sum",      "true_contact_points", "integrator_steps",
             "integrator_rhs_evaluations", "integrator_recoveries"};
+    // The first hand's columns above keep their plain names; each further hand's are suffixed.
+    for (std::size_t h = 1; h < hands_.size(); ++h) {
+      for (const char* name : {"true_payload_mass", "true_payload_com_x", "true_payload_com_y", "true_payload_com_z",
+                               "true_basket_x", "true_basket_y"}) {
+        columns.push_back(std::string(name) + "_" + info_.wrist_sensors[h]);
+      }
+    }
+    return columns;
   }
 
-  std::unique_ptr<PlantSimulation> Start(const RandomStreams& random) const override {
-    return std::make_unique<HumanoidSimulation>(*this, random);
+  std::unique_ptr<PlantSimulation> AllocateState(const RunContext& run) const override {
+    CP_CHECK(run.random != nullptr, "a plant's run draws its sensor noise from the run's random streams");
+    return std::make_unique<HumanoidSimulation>(*this, *run.random);
   }
 
   static constexpr double kGravity = 9.81;
@@ -567,9 +567,7 @@ class HumanoidPlant final : public Plant {
   const std::vector<SimTK::MobilizedBody>& link_bodies() const { return link_body_; }
   const SimTK::MobilizedBody& pelvis() const { return pelvis_; }
   const SimTK::MobilizedBody& imu() const { return imu_; }
-  const SimTK::MobilizedBody& basket_body() const { return basket_body_; }
-  const Vec3& basket_point() const { return basket_point_; }
-  int payload_sensor() const { return payload_sensor_; }
+  const std::vector<PayloadHand>& hands() const { return hands_; }
   int imu_link() const { return imu_link_; }
   const SimTK::Measure_<SimTK::Vector>::Variable& command() const { return command_; }
   const SimTK::Force::Gravity& gravity() const { return gravity_; }
@@ -641,12 +639,72 @@ class HumanoidPlant final : public Plant {
     return moved;
   }
 
+  // The payload hands in use (config.hands, or the model's first) and the payload bodies of their
+  // schedule, out of the basket (floating, weightless) until an event puts them in.
+  void AddPayloads(const Config& config) {
+    const std::string key = "plant.simbody_humanoid.";
+    const std::vector<HandDescription>& described = model_.description.payload_hands;
+    std::vector<std::string> names = config.hands;
+    if (names.empty() && !described.empty()) names.push_back(described.front().sensor);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      const auto hand = std::find_if(described.begin(), described.end(),
+                                     [&](const HandDescription& h) { return h.sensor == names[i]; });
+      std::string known;
+      for (const auto& h : described) known += (known.empty() ? "" : ", ") + h.sensor;
+      if (hand == described.end()) {
+        throw InputError(key + "hands[" + std::to_string(i) + "]: expected a payload hand of the model (" +
+                         (known.empty() ? "none" : known) + "), found '" + names[i] + "'");
+      }
+      if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) != names.begin() + static_cast<std::ptrdiff_t>(i)) {
+        throw InputError(key + "hands[" + std::to_string(i) + "]: expected each hand once, found '" + names[i] + "' again");
+      }
+      PayloadHand h;
+      for (std::size_t s = 0; s < sensors_.size(); ++s) {
+        if (sensors_[s].name == hand->sensor) h.sensor = static_cast<int>(s);
+      }
+      h.basket_body = link_body_[model_.robot.FindLink(hand->link)];
+      h.basket_point = ToSimTK(hand->basket);
+      hands_.push_back(h);
+    }
+    for (std::size_t i = 0; i < config.payloads.size(); ++i) {
+      const PayloadEventConfig& e = config.payloads[i];
+      const std::string where = key + "payloads[" + std::to_string(i) + "].hand";
+      const auto named = e.hand.empty() ? names.begin() : std::find(names.begin(), names.end(), e.hand);
+      if (named == names.end()) {
+        std::string in_use;
+        for (const auto& n : names) in_use += (in_use.empty() ? "" : ", ") + n;
+        throw InputError(where + ": expected one of the hands in use (" + (in_use.empty() ? "none" : in_use) +
+                         "), found '" + e.hand + "'");
+      }
+      const std::size_t hand = static_cast<std::size_t>(named - names.begin());
+      auto it = std::find_if(payloads_.begin(), payloads_.end(), [&](const PayloadBody& p) { return p.name == e.name; });
+      if (it == payloads_.end()) {
+        PayloadBody p;
+        p.name = e.name;
+        p.hand = hand;
+        p.mass = e.mass;
+        p.station = hands_[hand].basket_point + ToSimTK(e.position);
+        const double r = 0.04;  // a small solid ball: its own inertia hardly matters
+        SimTK::Body::Rigid body(SimTK::MassProperties(e.mass, Vec3(0), e.mass * SimTK::UnitInertia::sphere(r)));
+        p.body = SimTK::MobilizedBody::Free(hands_[hand].basket_body, Transform(p.station), body, Transform());
+        gravity_.setDefaultBodyIsExcluded(p.body.getMobilizedBodyIndex(), true);
+        payloads_.push_back(p);
+        it = payloads_.end() - 1;
+      } else if (it->hand != hand) {
+        throw InputError(where + ": expected '" + names[it->hand] + "', the hand that holds '" + e.name +
+                         "', found '" + names[hand] + "'");
+      }
+      it->timeline.push_back({e.time, e.duration, e.action == "load"});
+      info_.payload_events.push_back({e.name, static_cast<int>(hand), e.time, e.duration, it->mass, e.action == "load"});
+    }
+  }
+
   void AddBump(const BumpFault& bump, std::size_t index) {
     const std::string where = "plant.simbody_humanoid.faults.bump[" + std::to_string(index) + "].link";
     int link = -1;
     if (bump.link.empty()) {
-      if (payload_sensor_ < 0) throw InputError(where + ": expected a link name, as the model has no payload wrist sensor");
-      link = sensors_[payload_sensor_].link;
+      if (hands_.empty()) throw InputError(where + ": expected a link name, as the model has no payload wrist sensor");
+      link = sensors_[hands_.front().sensor].link;
     } else {
       link = model_.robot.FindLink(bump.link);
       if (link < 0) throw InputError(where + ": expected a link of the model, found '" + bump.link + "'");
@@ -667,9 +725,8 @@ class HumanoidPlant final : public Plant {
   std::vector<Sensor> sensors_;
   std::vector<Foot> feet_;
   std::vector<PayloadBody> payloads_;
-  SimTK::MobilizedBody pelvis_, imu_, basket_body_;
-  Vec3 basket_point_{0};
-  int payload_sensor_ = -1;
+  SimTK::MobilizedBody pelvis_, imu_;
+  std::vector<PayloadHand> hands_;
   int imu_link_ = -1;
   SimTK::Measure_<SimTK::Vector>::Variable command_;
   Eigen::VectorXd initial_q_;
@@ -700,7 +757,8 @@ HumanoidSimulation::HumanoidSimulation(const HumanoidPlant& plant, const RandomS
       gyro_noise_(plant.config().noise.gyro, random.Stream("imu.gyro")),
       accel_noise_(plant.config().noise.accelerometer, random.Stream("imu.accelerometer")),
       faults_(plant.faults().Start(random)),
-      delivered_stamp_(plant.sensors().size(), 0.0) {
+      delivered_stamp_(plant.sensors().size(), 0.0),
+      wrist_kinematics_(plant.hands().size()) {
   for (const auto& s : plant.sensors()) {
     ft_force_noise_.emplace_back(plant.config().noise.ft_force, random.Stream("ft." + s.name + ".force"));
     ft_torque_noise_.emplace_back(plant.config().noise.ft_torque, random.Stream("ft." + s.name + ".torque"));
@@ -897,23 +955,25 @@ SensorSnapshot HumanoidSimulation::Sense() {
   faults_.Apply(encoders + 2, s.t, s.imu.angular_velocity.data());
   faults_.Apply(encoders + 3, s.t, s.imu.specific_force.data());
 
-  // The payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
+  // Each payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
   // orientation and the measured joint angles (forward kinematics of the robot description).
-  if (plant_.payload_sensor() >= 0) {
+  for (std::size_t h = 0; h < plant_.hands().size(); ++h) {
+    const int sensor_index = plant_.hands()[h].sensor;
+    std::optional<WristKinematics>& wrist_kinematics = wrist_kinematics_[h];
     // The sensor frame's motion (a, ω, α) comes from the same measurements (core/wrist_kinematics.h).
-    if (!wrist_kinematics_) {
-      const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
+    if (!wrist_kinematics) {
+      const Sensor& sensor = plant_.sensors()[sensor_index];
       WristKinematicsModel model;
       model.robot = &plant_.model().robot;
       model.sensor_link = sensor.link;
       model.sensor_in_link = ToPose(sensor.X_BS);
       model.imu_link = plant_.imu_link();
       model.gravity = HumanoidPlant::kGravity;
-      wrist_kinematics_.emplace(model);
+      wrist_kinematics.emplace(model);
     }
     // Central differences: the sample is the previous tick's (WristKinematics says why).
-    const ForceTorqueSample& ft = s.force_torque[plant_.payload_sensor()];
-    s.wrists.push_back(wrist_kinematics_->Update(s.t, ft.wrench, s.joints, s.imu));
+    const ForceTorqueSample& ft = s.force_torque[sensor_index];
+    s.wrists.push_back(wrist_kinematics->Update(s.t, ft.wrench, s.joints, s.imu));
     s.wrists.back().saturated = ft.saturated;
     s.wrists.back().t = ft.stamp;
   }
@@ -984,11 +1044,16 @@ GroundTruth HumanoidSimulation::Truth() {
   // (or lifts it out) the rest is that hand's, as the wrist sensor and the feet see it.
   double payload_mass = 0;
   Vec3 payload_moment(0);
+  const std::size_t hands = plant_.hands().size();
+  std::vector<double> hand_mass(hands, 0.0);
+  std::vector<Vec3> hand_moment(hands, Vec3(0));
   for (const auto& p : plant_.payloads()) {
     if (!p.Held(state)) continue;
     const double carried = p.mass * (1.0 - p.Support(state.getTime()));
     payload_mass += carried;
     payload_moment += carried * p.body.getBodyOriginLocation(state);
+    hand_mass[p.hand] += carried;
+    hand_moment[p.hand] += carried * p.body.getBodyOriginLocation(state);
   }
   const Vec3 com = (moment + payload_moment) / (mass + payload_mass);
   truth.com = ToEigen(com);
@@ -1000,11 +1065,17 @@ GroundTruth HumanoidSimulation::Truth() {
   }
   if (force[2] > 1e-6) truth.zmp = Eigen::Vector2d(-zmp_moment[1] / force[2], zmp_moment[0] / force[2]);
   truth.base_position = ToEigen(plant_.pelvis().getBodyOriginLocation(state));
-  truth.payload_mass = payload_mass;
-  if (payload_mass > 0 && plant_.payload_sensor() >= 0) {
-    const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
-    const Transform X_GS = sensor.body.getBodyTransform(state) * sensor.X_BS;
-    truth.payload_com = ToEigen(~X_GS * (payload_moment / payload_mass));
+  truth.hands.resize(hands);
+  for (std::size_t h = 0; h < hands; ++h) {
+    const PayloadHand& hand = plant_.hands()[h];
+    HandTruth& held = truth.hands[h];
+    held.payload_mass = hand_mass[h];
+    if (hand_mass[h] > 0) {
+      const Sensor& sensor = plant_.sensors()[hand.sensor];
+      const Transform X_GS = sensor.body.getBodyTransform(state) * sensor.X_BS;
+      held.payload_com = ToEigen(~X_GS * (hand_moment[h] / hand_mass[h]));
+    }
+    held.basket = ToEigen(hand.basket_body.findStationLocationInGround(state, hand.basket_point));
   }
   return truth;
 }
@@ -1012,7 +1083,7 @@ GroundTruth HumanoidSimulation::Truth() {
 void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
   const GroundTruth truth = Truth();
   const SimTK::State& state = stepper_->state();
-  const Vec3 basket = plant_.basket_body().findStationLocationInGround(state, plant_.basket_point());
+  const HandTruth first = truth.hands.empty() ? HandTruth() : truth.hands.front();
   Eigen::Vector2d feet[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
   for (std::size_t f = 0; f < plant_.feet().size() && f < 2; ++f) {
     feet[f] = ToEigen(plant_.feet()[f].body.getBodyOriginLocation(state)).head<2>();
@@ -1028,12 +1099,17 @@ void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
   for (const auto& f : plant_.contact().GetPointForces(state)) touching += f.touching;
   row->insert(row->end(), {truth.com.x(), truth.com.y(), truth.com.z(), truth.zmp.x(), truth.zmp.y(),
                            truth.base_position.x(), truth.base_position.y(), truth.base_position.z(),
-                           truth.payload_mass, truth.payload_com.x(), truth.payload_com.y(),
-                           truth.payload_com.z(), basket[0], basket[1], feet[0].x(), feet[0].y(),
+                           first.payload_mass, first.payload_com.x(), first.payload_com.y(),
+                           first.payload_com.z(), first.basket.x(), first.basket.y(), feet[0].x(), feet[0].y(),
                            feet[1].x(), feet[1].y(), fz, static_cast<double>(touching),
                            static_cast<double>(stepper_->steps()),
                            static_cast<double>(stepper_->rhs_evaluations()),
                            static_cast<double>(stepper_->recoveries())});
+  for (std::size_t h = 1; h < truth.hands.size(); ++h) {
+    const HandTruth& held = truth.hands[h];
+    row->insert(row->end(), {held.payload_mass, held.payload_com.x(), held.payload_com.y(), held.payload_com.z(),
+                             held.basket.x(), held.basket.y()});
+  }
 }
 
 COUNTERPOISE_REGISTER_PLANT(HumanoidPlant, "simbody_humanoid",

@@ -21,11 +21,12 @@ sensors:
   - {name: wrist_left, link: l_hand, position: [0, 0, 0]}
   - {name: wrist_right, link: r_hand, position: [0, 0, 0]}
 
-# The basket hangs from the right hand, outboard (-y); a payload rests 3 cm below its centre.
-payload_hand:
-  sensor: wrist_right
-  link: basket
-  basket: [0, 0, -0.03]
+# The hands that can hold a payload, the right one first (the default hand of a payload event).
+# The basket hangs from the right hand, outboard (-y); a payload rests 3 cm below its centre. The
+# left hand holds a payload in its grip, at the tip of the hand (the hand is 0.12 m long).
+payload_hands:
+  - {sensor: wrist_right, link: basket, basket: [0, 0, -0.03]}
+  - {sensor: wrist_left, link: l_hand, basket: [0, 0, -0.12]}
 
 sections:
   - name: left_leg

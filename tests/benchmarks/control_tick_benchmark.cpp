@@ -40,20 +40,22 @@ Recorded Record(const std::string& resolver, const std::string& estimator, int t
        "controller.com_zmp.start_time=0.05", "controller.com_zmp.reference_window=0.05",
        "plant.simbody_humanoid.payloads=[{time: 0.1, duration: 0.1, name: box, mass: 1.0, action: load, position: [0, 0, 0]}]"});
   r.c = BuildComponents(config);
-  auto sim = r.c.plant->Start(RandomStreams(config.seed));
+  const RandomStreams random_streams(config.seed);
+  auto sim = r.c.plant->AllocateState(RunContext{&random_streams});
   sim->AdvanceTo(0.0);
   SensorSnapshot s = sim->Sense();
-  r.estimator_state = r.c.estimator->AllocateState();
-  r.controller_state = r.c.controller->AllocateState(s);
+  r.estimator_state = r.c.estimator->AllocateState(RunContext{});
+  r.controller_state = r.c.controller->AllocateState(RunContext{nullptr, &s});
   const double dt = 1.0 / config.control_rate;
   JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
+  std::vector<PayloadEstimate> estimates(1);  // the one wrist's estimate
   for (int k = 0; k <= ticks; ++k) {
     if (k > 0) {
       if (!sim->AdvanceTo(k * dt).ok()) throw std::runtime_error("the plant failed while recording");
       s = sim->Sense();
     }
-    const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
-    r.c.controller->Update({s, e, nullptr}, *r.controller_state, &command);
+    estimates[0] = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
+    r.c.controller->Update({s, estimates, nullptr}, *r.controller_state, &command);
     sim->Command(command);
     if (k > ticks - keep) r.snapshots.push_back(s);
     r.t = s.t;
@@ -85,11 +87,12 @@ void BM_HumanoidControlTick(benchmark::State& bench, const std::string& resolver
   std::size_t k = 0;
   const Eigen::Index n = r.snapshots.front().joints.q.size();
   JointCommand cmd{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
+  std::vector<PayloadEstimate> estimates(1);  // the one wrist's estimate
   AllocationCounter counter;
   for (auto _ : bench) {
     const SensorSnapshot& s = Next(r, &k);
-    const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
-    r.c.controller->Update({s, e, nullptr}, *r.controller_state, &cmd);
+    estimates[0] = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
+    r.c.controller->Update({s, estimates, nullptr}, *r.controller_state, &cmd);
     benchmark::DoNotOptimize(cmd.q.data());
   }
   counter.Stop();
@@ -121,13 +124,14 @@ void BM_PendulumControlTick(benchmark::State& bench) {
                      {"plant.pendulum.push.force=0"});
   Components c = BuildComponents(config);
   RandomStreams random(config.seed);
-  auto sim = c.plant->Start(random);
+  auto sim = c.plant->AllocateState(RunContext{&random});
   SensorSnapshot sensors = sim->Sense();
-  auto estimator_state = c.estimator->AllocateState();
-  auto controller_state = c.controller->AllocateState(sensors);
+  auto estimator_state = c.estimator->AllocateState(RunContext{});
+  auto controller_state = c.controller->AllocateState(RunContext{nullptr, &sensors});
   JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
   const double dt = 1.0 / config.control_rate;
   double t = 0.0;
+  std::vector<PayloadEstimate> estimates;
   for (auto _ : bench) {
     t += dt;
     const PlantStatus status = sim->AdvanceTo(t);
@@ -136,11 +140,11 @@ void BM_PendulumControlTick(benchmark::State& bench) {
       break;
     }
     sensors = sim->Sense();
-    PayloadEstimate estimate;
-    if (!sensors.wrists.empty()) {
-      estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), nullptr}, *estimator_state);
+    estimates.resize(sensors.wrists.size());  // the pendulum has none: no allocation after the first
+    for (std::size_t w = 0; w < sensors.wrists.size(); ++w) {
+      estimates[w] = c.estimator->Update(EstimatorInput{sensors.wrists[w], nullptr}, *estimator_state);
     }
-    c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state, &command);
+    c.controller->Update(ControllerInput{sensors, estimates, nullptr}, *controller_state, &command);
     sim->Command(command);
     benchmark::DoNotOptimize(command.q.data());
   }

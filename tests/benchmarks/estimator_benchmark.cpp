@@ -47,7 +47,7 @@ std::unique_ptr<PayloadEstimator> Build(const std::string& type, const std::stri
 void BM_StaticWrenchUpdate(benchmark::State& state) {
   const auto estimator = Build("static_wrench", "{tool: {source: none}}");
   const auto samples = ShakingSamples(1000);
-  auto st = estimator->AllocateState();
+  auto st = estimator->AllocateState(RunContext{});
   std::size_t k = 0;
   for (auto _ : state) {
     benchmark::DoNotOptimize(estimator->Update(EstimatorInput{samples[k], nullptr}, *st));
@@ -60,7 +60,7 @@ void BM_CeresInertialSolve200(benchmark::State& state) {
   const auto estimator =
       Build("ceres_inertial", "{window: 200, solve_rate: 0, tool: {source: none}, change: {force_threshold: 100}}");
   const auto samples = ShakingSamples(3000);
-  auto st = estimator->AllocateState();
+  auto st = estimator->AllocateState(RunContext{});
   std::size_t k = 0;
   for (; k < 200; ++k) estimator->Update(EstimatorInput{samples[k], nullptr}, *st);
   for (auto _ : state) {

@@ -20,15 +20,17 @@ void BM_HumanoidStanding20s(benchmark::State& bench) {
   const ExperimentConfig config = Config({"plant.simbody_humanoid.payloads=[]"});
   Components c = BuildComponents(config);
   for (auto _ : bench) {
-    auto sim = c.plant->Start(RandomStreams(1));
+    const RandomStreams random_streams(1);
+    auto sim = c.plant->AllocateState(RunContext{&random_streams});
     SensorSnapshot s = sim->Sense();
-    auto state = c.controller->AllocateState(s);
+    auto state = c.controller->AllocateState(RunContext{nullptr, &s});
     JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
+    std::vector<PayloadEstimate> estimates(1);  // the one wrist's estimate
     const auto start = std::chrono::steady_clock::now();
     for (int k = 1; k <= 20000; ++k) {
       if (!sim->AdvanceTo(k * 1e-3).ok()) bench.SkipWithError("the robot fell");
       s = sim->Sense();
-      c.controller->Update({s, PayloadEstimate{}, nullptr}, *state, &command);
+      c.controller->Update({s, estimates, nullptr}, *state, &command);
       sim->Command(command);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -81,21 +83,23 @@ void BM_ControlTick(benchmark::State& bench, const std::string& resolver, const 
       Config({"controller={type: com_zmp, com_zmp: {resolver: " + resolver + ", start_time: 0.01, reference_window: 0.01}}",
               "estimator.type=" + estimator, "plant.simbody_humanoid.payloads=[]"});
   Components c = BuildComponents(config);
-  auto sim = c.plant->Start(RandomStreams(1));
+  const RandomStreams random_streams(1);
+  auto sim = c.plant->AllocateState(RunContext{&random_streams});
   SensorSnapshot s = sim->Sense();
-  auto controller_state = c.controller->AllocateState(s);
+  auto controller_state = c.controller->AllocateState(RunContext{nullptr, &s});
   JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
-  auto estimator_state = c.estimator->AllocateState();
+  std::vector<PayloadEstimate> estimates(1);  // the one wrist's estimate
+  auto estimator_state = c.estimator->AllocateState(RunContext{});
   for (int k = 1; k <= 20; ++k) {
     sim->AdvanceTo(k * 1e-3);
     s = sim->Sense();
-    c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state, &command);
+    c.controller->Update({s, estimates, nullptr}, *controller_state, &command);
       sim->Command(command);
   }
   for (auto _ : bench) {
     s.t += 1e-3;
-    const PayloadEstimate e = c.estimator->Update({s.wrists.front(), nullptr}, *estimator_state);
-    c.controller->Update({s, e, nullptr}, *controller_state, &command);
+    estimates[0] = c.estimator->Update({s.wrists.front(), nullptr}, *estimator_state);
+    c.controller->Update({s, estimates, nullptr}, *controller_state, &command);
     benchmark::DoNotOptimize(command.q.data());
   }
 }

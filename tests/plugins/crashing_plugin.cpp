@@ -23,7 +23,7 @@ class CrashingController final : public counterpoise::BalanceController {
   };
   CrashingController(const Config& config, const counterpoise::BuildContext& context)
       : config_(config), q_(context.plant->initial_q) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::SensorSnapshot&) const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   void Update(const counterpoise::ControllerInput& input, counterpoise::ComponentState&,

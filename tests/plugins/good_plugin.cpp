@@ -13,7 +13,7 @@ class ConstantEstimator final : public counterpoise::PayloadEstimator {
     }
   };
   explicit ConstantEstimator(const Config& config) : mass_(config.mass) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState() const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   counterpoise::PayloadEstimate Update(const counterpoise::EstimatorInput&,
@@ -46,7 +46,7 @@ class ThrowingController final : public counterpoise::BalanceController {
   };
   ThrowingController(const Config& config, const counterpoise::BuildContext& context)
       : throw_at_(config.throw_at), q_(context.plant->initial_q) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::SensorSnapshot&) const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   void Update(const counterpoise::ControllerInput& input, counterpoise::ComponentState&,

@@ -20,7 +20,7 @@ class NanEstimator final : public counterpoise::PayloadEstimator {
  public:
   using Config = FromConfig;
   explicit NanEstimator(const Config& config) : config_(config) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState() const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   counterpoise::PayloadEstimate Update(const counterpoise::EstimatorInput& input,
@@ -40,7 +40,7 @@ class NanController final : public counterpoise::BalanceController {
   using Config = FromConfig;
   NanController(const Config& config, const counterpoise::BuildContext& context)
       : config_(config), q0_(context.plant->initial_q) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::SensorSnapshot&) const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   void Update(const counterpoise::ControllerInput& input, counterpoise::ComponentState&,

@@ -10,7 +10,7 @@ class Thrower final : public counterpoise::PayloadEstimator {
     void Visit(A&) {}
   };
   explicit Thrower(const Config&) { throw std::runtime_error("calibration file missing"); }
-  std::unique_ptr<counterpoise::ComponentState> AllocateState() const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   counterpoise::PayloadEstimate Update(const counterpoise::EstimatorInput&,

@@ -12,7 +12,7 @@ class Unresolved final : public counterpoise::PayloadEstimator {
     void Visit(A&) {}
   };
   explicit Unresolved(const Config&) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState() const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   counterpoise::PayloadEstimate Update(const counterpoise::EstimatorInput& input,

@@ -10,7 +10,7 @@ class OtherVersion final : public counterpoise::PayloadEstimator {
     void Visit(A&) {}
   };
   explicit OtherVersion(const Config&) {}
-  std::unique_ptr<counterpoise::ComponentState> AllocateState() const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext&) const override {
     return std::make_unique<counterpoise::ComponentState>();
   }
   counterpoise::PayloadEstimate Update(const counterpoise::EstimatorInput&,

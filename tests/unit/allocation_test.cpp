@@ -64,7 +64,7 @@ TEST(Allocation, RobotModelUpdateAllocatesNothing) {
   const RobotModel model = LoadRobotModel("mahru");
   const KinematicModel km(model.robot);
   KinematicData data(km);
-  const std::vector<PointMass> extra = {{model.robot.FindLink(model.description.payload_hand.link), 2.0,
+  const std::vector<PointMass> extra = {{model.robot.FindLink(model.description.payload_hands.front().link), 2.0,
                                          Eigen::Vector3d(0.0, 0.0, -0.1)}};
   Eigen::VectorXd q = InitialPosture(model);
   Eigen::Matrix<double, 6, Eigen::Dynamic> J(6, km.num_joints());
@@ -97,14 +97,22 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   const ExperimentConfig config = LoadExperiment(
       std::string(COUNTERPOISE_SOURCE_DIR) + "/experiments/paper/fig6_control_augmentation.yaml", overrides);
   Components c = BuildComponents(config);
-  auto sim = c.plant->Start(RandomStreams(config.seed));
+  const RandomStreams random_streams(config.seed);
+  auto sim = c.plant->AllocateState(RunContext{&random_streams});
   ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
   SensorSnapshot sensors = sim->Sense();
-  auto estimator_state = c.estimator->AllocateState();
-  auto controller_state = c.controller->AllocateState(sensors);
+  // One estimator state and estimate per wrist sensor, as the runner keeps them.
+  const std::size_t wrists = sensors.wrists.size();
+  std::vector<std::unique_ptr<ComponentState>> estimator_states;
+  for (std::size_t w = 0; w < wrists; ++w) {
+    estimator_states.push_back(c.estimator->AllocateState(RunContext{&random_streams, &sensors, static_cast<int>(w)}));
+  }
+  std::vector<PayloadEstimate> estimates(wrists);
+  auto controller_state = c.controller->AllocateState(RunContext{&random_streams, &sensors});
   const Eigen::Index n = sensors.joints.q.size();
   JointCommand command{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
-  long estimator_allocations = 0, controller_allocations = 0, ticks = 0, valid = 0;
+  long estimator_allocations = 0, controller_allocations = 0, ticks = 0;
+  std::vector<long> valid(wrists, 0);
   std::string unexpected;
   for (int k = 0; k <= 200; ++k) {
     if (k > 0) {
@@ -112,10 +120,11 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
       sensors = sim->Sense();
     }
     const bool count = k >= 1;  // after the first tick
-    PayloadEstimate estimate;
     {
       AllocationCounter counter;
-      estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), nullptr}, *estimator_state);
+      for (std::size_t w = 0; w < wrists; ++w) {
+        estimates[w] = c.estimator->Update(EstimatorInput{sensors.wrists[w], nullptr}, *estimator_states[w]);
+      }
       counter.Stop();
       if (count) {
         estimator_allocations += counter.count();
@@ -124,7 +133,7 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
     }
     {
       AllocationCounter counter;
-      c.controller->Update(ControllerInput{sensors, estimate, nullptr}, *controller_state, &command);
+      c.controller->Update(ControllerInput{sensors, estimates, nullptr}, *controller_state, &command);
       counter.Stop();
       if (count) {
         controller_allocations += counter.count();
@@ -132,10 +141,12 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
       }
     }
     if (count) ++ticks;
-    if (estimate.valid && estimate.mass > 0.5) ++valid;
+    for (std::size_t w = 0; w < wrists; ++w) valid[w] += estimates[w].valid && estimates[w].mass > 0.5;
     sim->Command(command);
   }
-  EXPECT_GT(valid, 50) << "the object was never estimated: the augmentation path went untested";
+  for (std::size_t w = 0; w < wrists; ++w) {
+    EXPECT_GT(valid[w], 50) << "the object in hand " << w << " was never estimated: the augmentation path went untested";
+  }
   EXPECT_EQ(estimator_allocations, 0) << resolver << ": static_wrench allocated" << unexpected;
   EXPECT_EQ(controller_allocations, 0) << resolver << ": com_zmp allocated over " << ticks
                                        << " ticks; allocation sizes [bytes] per tick:" << unexpected;
@@ -149,6 +160,15 @@ TEST(Allocation, MecomTickAllocatesNothing) {
 TEST(Allocation, WholeBodyTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("whole_body");
+}
+
+// Both of Mahru's payload hands, each with its own load, estimator state and point mass.
+TEST(Allocation, TwoHandsTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"plant.simbody_humanoid.hands=[wrist_right, wrist_left]",
+                      "plant.simbody_humanoid.payloads=[{time: 0.03, duration: 0.05, name: box, mass: 1.0, action: load, "
+                      "position: [0, 0, 0]}, {time: 0.04, duration: 0.05, name: ball, mass: 0.8, action: load, "
+                      "hand: wrist_left}]"});
 }
 
 // The embedded Cartesian motion of an arm, with the null-space posture task of a 7-dof arm on JVRC-1.

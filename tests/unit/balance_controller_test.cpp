@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
+#include <set>
 
+#include "core/metrics.h"
 #include "core/random.h"
 #include "core/runner.h"
 #include "test_util.h"
@@ -70,6 +73,48 @@ TEST(BalanceController, Fig6WithCeresInertialKeepsCoMAndZmpStill) {
             "ceres_inertial");
 }
 
+// A load in each hand, loaded and unloaded independently: each hand's estimate joins the model CoM,
+// so the true CoM and the ZMP stay within 5 mm in steady state, and at least 40 % of the run is
+// steady (from 1 s on, outside every event's window of core/metrics.cpp: the event plus 1 s).
+TEST(BalanceController, TwoHandsHoldTheCoMAndZmpWithinFiveMillimetres) {
+  const std::string file = testing::SourcePath("experiments/examples/two_hands.yaml");
+  const ExperimentConfig config = LoadExperiment(file, {});
+  const auto dir = testing::FreshDir("two_hands");
+  const RunSummary summary = RunExperiment(config, {dir / "out", false, "", false});
+  ASSERT_EQ(summary.outcome, Outcome::kCompleted) << summary.message;
+  const auto m = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
+
+  const PlantInfo info = BuildComponents(config).plant->info();
+  ASSERT_EQ(info.wrist_sensors, (std::vector<std::string>{"wrist_right", "wrist_left"}));
+  std::set<int> hands;
+  for (const auto& e : info.payload_events) hands.insert(e.hand);
+  EXPECT_EQ(hands.size(), 2u) << "the schedule loads both hands";
+  const ScheduleWindows w = CalcScheduleWindows(info.payload_events, config.duration);
+  const double dt = 1e-3;
+  long steady = 0, total = 0;
+  for (double t = 0.0; t < config.duration; t += dt, ++total) {
+    bool transient = t < 1.0;
+    for (const auto& [a, b] : w.transients) transient |= t >= a && t < b;
+    steady += transient ? 0 : 1;
+  }
+  const double steady_share = static_cast<double>(steady) / static_cast<double>(total);
+  const double com = m["com_deviation_steady_max_m"].get<double>();
+  const double zmp = m["zmp_deviation_steady_max_m"].get<double>();
+  std::cout << "two_hands: steady share " << 100 * steady_share << " %, steady CoM deviation " << 1e3 * com
+            << " mm, steady ZMP deviation " << 1e3 * zmp << " mm\n";
+  EXPECT_GE(steady_share, 0.40);
+  EXPECT_LE(com, 0.005) << "steady CoM deviation " << 1e3 * com << " mm, " << 1e3 * (com - 0.005) << " mm over";
+  EXPECT_LE(zmp, 0.005) << "steady ZMP deviation " << 1e3 * zmp << " mm, " << 1e3 * (zmp - 0.005) << " mm over";
+
+  // Each hand's own estimate: the left wrist saw its 1 kg, in its own columns and its own log.
+  const testing::CsvTable trace = testing::ReadCsv(dir / "out/trace.csv");
+  const int left = trace.Column("est_mass_wrist_left");
+  double left_max = 0.0;
+  for (const auto& row : trace.rows) left_max = std::max(left_max, row[left]);
+  EXPECT_NEAR(left_max, 1.0, 0.05) << "the left hand's largest estimate " << left_max << " kg for its 1 kg";
+  EXPECT_TRUE(std::filesystem::exists(dir / "out/wrist_left.csv"));
+}
+
 // The same experiment on a second, third-party model: JVRC-1's 2 kg moves its CoM by 10.7 mm (Mahru's
 // by 8.5 mm), which puts the ZMP during the 0.5 s loads close to what any controller that only
 // reacts to the load can do (docs/mecom.md, "Choosing the gains").
@@ -89,10 +134,11 @@ class EstimateTimeout : public ::testing::Test {
   void Build(const std::vector<std::string>& overrides) {
     const ExperimentConfig config = LoadExperiment(testing::SourcePath("experiments/paper/fig6_control_augmentation.yaml"), overrides);
     components_ = BuildComponents(config);
-    auto sim = components_.plant->Start(RandomStreams(config.seed));
+    const RandomStreams random_streams(config.seed);
+    auto sim = components_.plant->AllocateState(RunContext{&random_streams});
     ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
     snapshot_ = sim->Sense();
-    state_ = components_.controller->AllocateState(snapshot_);
+    state_ = components_.controller->AllocateState(RunContext{nullptr, &snapshot_});
     const Eigen::Index n = snapshot_.joints.q.size();
     command_ = {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
     columns_ = components_.controller->TraceColumns();
@@ -103,7 +149,8 @@ class EstimateTimeout : public ::testing::Test {
   };
   Tick Step(double t, const PayloadEstimate& estimate) {
     snapshot_.t = t;
-    components_.controller->Update(ControllerInput{snapshot_, estimate, nullptr}, *state_, &command_);
+    const std::vector<PayloadEstimate> estimates = {estimate};
+    components_.controller->Update(ControllerInput{snapshot_, estimates, nullptr}, *state_, &command_);
     std::vector<double> row;
     components_.controller->AppendTrace(*state_, &row);
     auto column = [&](const std::string& name) {
@@ -120,7 +167,6 @@ class EstimateTimeout : public ::testing::Test {
     e.mass = mass;
     e.com = Eigen::Vector3d(0.01, -0.02, -0.1);
     e.valid = valid;
-    e.confidence = valid ? 1.0 : 0.0;
     return e;
   }
 

@@ -75,7 +75,7 @@ struct Replay {
 
 Replay Feed(const PayloadEstimator& estimator, const std::vector<Sample>& samples) {
   Replay r;
-  auto state = estimator.AllocateState();
+  auto state = estimator.AllocateState(RunContext{});
   for (const Sample& s : samples) r.estimates.push_back(estimator.Update(EstimatorInput{s.wrist, nullptr}, *state));
   r.columns = estimator.TraceColumns();
   estimator.AppendTrace(*state, &r.last_row);

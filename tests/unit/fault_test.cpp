@@ -129,7 +129,7 @@ class CountingEstimator final : public PayloadEstimator {
   struct State : ComponentState {
     int updates = 0;
   };
-  std::unique_ptr<ComponentState> AllocateState() const override { return std::make_unique<State>(); }
+  std::unique_ptr<ComponentState> AllocateState(const counterpoise::RunContext&) const override { return std::make_unique<State>(); }
   PayloadEstimate Update(const EstimatorInput& input, ComponentState& state) const override {
     ++state.As<State>().updates;
     PayloadEstimate e;
@@ -141,7 +141,7 @@ class CountingEstimator final : public PayloadEstimator {
 
 TEST(SensorScreen, OnlyUsableWristSamplesReachTheEstimator) {
   const CountingEstimator estimator;
-  auto state = estimator.AllocateState();
+  auto state = estimator.AllocateState(RunContext{});
   SensorScreen screen;
   PayloadEstimate estimate;
   double t = 0.0;
@@ -390,7 +390,8 @@ TEST(NumericalFailure, ThePlantRefusesANonFiniteServoTargetNamingTheJoint) {
   testing::WriteText(dir / "exp.yaml", "duration: 0.1\nplant: {type: simbody_humanoid}\ncontroller: {type: hold_posture}\n");
   const ExperimentConfig config = LoadExperiment((dir / "exp.yaml").string(), {});
   const Components c = BuildComponents(config);
-  auto sim = c.plant->Start(RandomStreams(1));
+  const RandomStreams random_streams(1);
+  auto sim = c.plant->AllocateState(RunContext{&random_streams});
   ASSERT_TRUE(sim->AdvanceTo(0.01).ok());
   JointCommand command{c.plant->info().initial_q, Eigen::VectorXd::Zero(c.plant->info().initial_q.size())};
   command.q[2] = std::nan("");

@@ -92,7 +92,8 @@ TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
                                   "duration: 0.5, position: [0.02, -0.01, 0.0]}]\n"));
   const ExperimentConfig config = LoadExperiment((dir / "exp.yaml").string(), {});
   Components c = BuildComponents(config);
-  auto sim = c.plant->Start(RandomStreams(1));
+  const RandomStreams random_streams(1);
+  auto sim = c.plant->AllocateState(RunContext{&random_streams});
   ASSERT_TRUE(sim->AdvanceTo(3.0).ok());
   const SensorSnapshot s = sim->Sense();
   const GroundTruth truth = sim->Truth();
@@ -102,7 +103,7 @@ TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
   // The tool: every link beyond the wrist sensor, in sensor coordinates, from kinematics.
   const auto& robot = model.robot;
   const auto& sensor_desc = *std::find_if(model.description.sensors.begin(), model.description.sensors.end(),
-                                          [&](const auto& d) { return d.name == model.description.payload_hand.sensor; });
+                                          [&](const auto& d) { return d.name == model.description.payload_hands.front().sensor; });
   const int sensor_link = robot.FindLink(sensor_desc.link);
   const std::vector<Pose> poses = CalcLinkPoses(robot, s.joints.q);
   const Pose sensor = poses[sensor_link] * Pose::FromXyzRpy(sensor_desc.position, sensor_desc.rpy);
@@ -117,7 +118,7 @@ TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
   const double m = 1.5;
   const Eigen::Vector3d g = wrist.gravity;
   const Eigen::Vector3d f_expected = (tool_mass + m) * g;
-  const Eigen::Vector3d n_expected = (tool_moment + m * truth.payload_com).cross(g);
+  const Eigen::Vector3d n_expected = (tool_moment + m * truth.hands.front().payload_com).cross(g);
   const Eigen::Vector3d f = wrist.wrench.force, n = wrist.wrench.torque;
   EXPECT_LT((f - f_expected).norm(), 0.005 * f_expected.norm())
       << "force " << f.transpose() << " expected " << f_expected.transpose();
@@ -141,7 +142,7 @@ TEST(HumanoidPlant, Fig4NoControlMatchesTheStaticPrediction) {
   const Eigen::VectorXd q = InitialPosture(model);
   const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
   const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
-  const Pose basket = poses[model.robot.FindLink(model.description.payload_hand.link)];
+  const Pose basket = poses[model.robot.FindLink(model.description.payload_hands.front().link)];
   const Eigen::Vector2d u(metrics["load_direction"][0].get<double>(), metrics["load_direction"][1].get<double>());
   const YAML::Node payloads = config.resolved["plant"]["simbody_humanoid"]["payloads"];
   double m = 0, moment = 0;
@@ -149,7 +150,7 @@ TEST(HumanoidPlant, Fig4NoControlMatchesTheStaticPrediction) {
     if (e["action"].as<std::string>() != "load") continue;
     const Eigen::Vector3d offset(e["position"][0].as<double>(), e["position"][1].as<double>(),
                                  e["position"][2].as<double>());
-    const Eigen::Vector3d p = basket * (model.description.payload_hand.basket + offset);
+    const Eigen::Vector3d p = basket * (model.description.payload_hands.front().basket + offset);
     m += e["mass"].as<double>();
     moment += e["mass"].as<double>() * (p - com).head<2>().dot(u);
   }

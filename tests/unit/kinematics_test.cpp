@@ -67,7 +67,7 @@ TEST(Kinematics, ComJacobianMatchesFiniteDifferences) {
     const KinematicModel km(model.robot);
     KinematicData data(km), probe(km);
     std::mt19937_64 rng(2);
-    const int hand = model.robot.FindLink(model.description.payload_hand.link);
+    const int hand = model.robot.FindLink(model.description.payload_hands.front().link);
     const std::vector<PointMass> payload = {{hand, 2.5, Eigen::Vector3d(0.01, -0.02, -0.05)}};
     for (int trial = 0; trial < 3; ++trial) {
       const Eigen::VectorXd q = RandomPosture(model.robot, &rng);
@@ -259,7 +259,7 @@ TEST(Kinematics, ComJacobianMatchesSimbody) {
     const ModelDescription& desc = model.description;
     std::vector<PointMass> payload;
     for (const auto& s : desc.sensors) {
-      if (s.name != desc.payload_hand.sensor) continue;
+      if (s.name != desc.payload_hands.front().sensor) continue;
       const Pose sensor_in_link = Pose::FromXyzRpy(s.position, s.rpy);
       payload.push_back({robot.FindLink(s.link), 2.5, sensor_in_link * Eigen::Vector3d(0.01, -0.02, -0.12)});
     }
@@ -323,14 +323,17 @@ TEST(Kinematics, ComMatchesTheSimbodyPlant) {
     const RobotModel& model = *c.plant->robot_model();
     const KinematicModel km(model.robot);
     KinematicData data(km), rooted(km);
-    auto sim = c.plant->Start(RandomStreams(1));
-    auto controller_state = c.controller->AllocateState(sim->Sense());
+    const RandomStreams random_streams(1);
+    auto sim = c.plant->AllocateState(RunContext{&random_streams});
+    const SensorSnapshot first = sim->Sense();
+    auto controller_state = c.controller->AllocateState(RunContext{&random_streams, &first});
+    const std::vector<PayloadEstimate> nothing_held(c.plant->info().wrist_sensors.size());
     const Eigen::Index n = static_cast<Eigen::Index>(c.plant->info().joint_names.size());
     JointCommand command{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
     for (double t = 0.001; t < 0.3; t += 0.001) {
       ASSERT_TRUE(sim->AdvanceTo(t).ok());
       const SensorSnapshot s = sim->Sense();
-      c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state, &command);
+      c.controller->Update({s, nothing_held, nullptr}, *controller_state, &command);
       sim->Command(command);
     }
     const SensorSnapshot s = sim->Sense();

@@ -104,7 +104,7 @@ Standing Stand(const RobotModel& model) {
 // payload becomes a link welded to the payload link.
 Eigen::Vector3d ComWithPayload(const RobotModel& model, const Eigen::VectorXd& q, const Pose& root, double mass) {
   RobotDescription augmented = model.robot;
-  const int holder = augmented.FindLink(model.description.payload_hand.link);
+  const int holder = augmented.FindLink(model.description.payload_hands.front().link);
   LinkDescription payload;
   payload.name = "payload";
   payload.inertial = LinkInertial{mass, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity() * 1e-6};
@@ -113,7 +113,7 @@ Eigen::Vector3d ComWithPayload(const RobotModel& model, const Eigen::VectorXd& q
   weld.name = "payload_weld";
   weld.parent_link = holder;
   weld.child_link = static_cast<int>(augmented.links.size());
-  weld.origin.translation = model.description.payload_hand.basket;
+  weld.origin.translation = model.description.payload_hands.front().basket;
   augmented.links.push_back(payload);
   augmented.links[holder].child_joints.push_back(payload.parent_joint);
   augmented.joints.push_back(weld);
@@ -171,8 +171,8 @@ TEST(ModelDescription, MahruBasketShiftsTheCoMAsInThePaper) {
   // Fig. 4 of the paper: 3.5 kg in the basket moves the CoM about 1.5 cm, without control.
   const RobotModel model = LoadRobotModel("mahru");
   const Standing s = Stand(model);
-  const int basket = model.robot.FindLink(model.description.payload_hand.link);
-  const Eigen::Vector3d payload = s.poses[basket] * model.description.payload_hand.basket;
+  const int basket = model.robot.FindLink(model.description.payload_hands.front().link);
+  const Eigen::Vector3d payload = s.poses[basket] * model.description.payload_hands.front().basket;
   const double m = 3.5, mass = model.robot.TotalMass();
 
   // Two ways: the lever rule, and the CoM of the tree with the payload welded into it.
@@ -213,7 +213,7 @@ TEST(ModelDescription, MahruSensorsSectionsAndServos) {
   EXPECT_TRUE(IsInSubtree(robot, wrist_right, robot.FindLink("basket")));
   EXPECT_NEAR(CalcSubtreeMass(robot, wrist_right), 1.0, 1e-12) << "hand 0.5 kg + basket 0.5 kg";
   EXPECT_EQ(robot.joints[robot.links[robot.FindLink("basket")].parent_joint].type, JointType::kFixed);
-  EXPECT_EQ(d.payload_hand.sensor, "wrist_right");
+  EXPECT_EQ(d.payload_hands.front().sensor, "wrist_right");
 
   ASSERT_EQ(d.sections.size(), 6u);
   for (const auto& section : d.sections) {

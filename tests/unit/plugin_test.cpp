@@ -39,7 +39,7 @@ TEST(PluginLoader, GoodPluginRegistersItsComponents) {
   EXPECT_EQ(entry->list_keys().at(0).key, "mass");
   auto estimator = CreateComponent(*entry, entry->read_config(ConfigSource(), YAML::Load("{mass: 2.5}"), "e"),
                                    BuildContext{});
-  auto state = estimator->AllocateState();
+  auto state = estimator->AllocateState(RunContext{});
   WristSample sample;
   EXPECT_DOUBLE_EQ(estimator->Update(EstimatorInput{sample, nullptr}, *state).mass, 2.5);
   // Loading the same file again is harmless.

@@ -5,8 +5,9 @@
 // the torque dropping the object's own rotational inertia (a point mass). Each of the six rows is
 // one scalar RLS update of a 4×4 covariance, weighted by the sensor noise, with exponential
 // forgetting; a force innovation above a threshold for a few samples resets the covariance so a
-// new load is picked up at once. The tool beyond the sensor is taken out with the shared
-// core/payload_math.h functions, like the built-in estimators.
+// new load is picked up at once. The tool beyond each wrist sensor is taken out with the shared
+// core/payload_math.h functions, like the built-in estimators; a static log (no motion columns)
+// serves too, so it declares no needs.
 #include <cmath>
 
 #include "core/payload_math.h"
@@ -46,18 +47,20 @@ class RlsEstimator final : public counterpoise::PayloadEstimator {
   using Config = RlsConfig;
 
   RlsEstimator(const Config& config, const counterpoise::BuildContext& context)
-      : config_(config), tool_(counterpoise::ResolveTool(config.tool, context.plant)) {}
+      : config_(config), tools_(counterpoise::ResolveTools(config.tool, context.plant)) {}
 
   struct State : counterpoise::ComponentState {
     Eigen::Vector4d theta = Eigen::Vector4d::Zero();
     Eigen::Matrix4d P = Eigen::Matrix4d::Zero();
     int samples = 0, above = 0;
+    counterpoise::RigidBodyInertia tool;  // the known part beyond this state's wrist sensor
     counterpoise::TareState tare;
     counterpoise::PayloadEstimate estimate;
   };
 
-  std::unique_ptr<counterpoise::ComponentState> AllocateState() const override {
+  std::unique_ptr<counterpoise::ComponentState> AllocateState(const counterpoise::RunContext& run) const override {
     auto state = std::make_unique<State>();
+    state->tool = tools_.at(static_cast<std::size_t>(run.wrist));
     Reset(*state);
     return state;
   }
@@ -66,8 +69,8 @@ class RlsEstimator final : public counterpoise::PayloadEstimator {
                                        counterpoise::ComponentState& base) const override {
     State& st = base.As<State>();
     const counterpoise::WristSample& s = input.sample;
-    if (st.tare.Feed(s.t, counterpoise::CompensateTool(s, tool_, {}), config_.tool.tare_duration)) return st.estimate;
-    const counterpoise::Wrench w = counterpoise::CompensateTool(s, tool_, st.tare.bias);
+    if (st.tare.Feed(s.t, counterpoise::CompensateTool(s, st.tool, {}), config_.tool.tare_duration)) return st.estimate;
+    const counterpoise::Wrench w = counterpoise::CompensateTool(s, st.tool, st.tare.bias);
 
     const Eigen::Vector3d u = s.gravity - (s.has_motion ? s.accel : Eigen::Vector3d::Zero());
     const Eigen::Matrix3d W = Skew(s.omega);
@@ -97,7 +100,6 @@ class RlsEstimator final : public counterpoise::PayloadEstimator {
     e.mass = std::max(0.0, st.theta[0]);
     e.com = e.mass >= config_.min_mass ? Eigen::Vector3d(st.theta.tail<3>() / st.theta[0]) : Eigen::Vector3d::Zero();
     e.valid = st.samples >= config_.min_samples;
-    e.confidence = e.valid ? 1.0 : 0.0;
     const Eigen::Vector3d down = u.normalized();
     for (int i = 0; i < 3; ++i) e.com_observed[i] = e.mass >= config_.min_mass && std::abs(down[i]) < 0.1;
     return e;
@@ -118,7 +120,7 @@ class RlsEstimator final : public counterpoise::PayloadEstimator {
   }
 
   Config config_;
-  counterpoise::RigidBodyInertia tool_;
+  std::vector<counterpoise::RigidBodyInertia> tools_;  // one per wrist sensor
 };
 
 COUNTERPOISE_REGISTER_ESTIMATOR(RlsEstimator, "rls", "recursive least squares, O(1) a sample (example plugin)");
