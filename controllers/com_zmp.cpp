@@ -207,17 +207,21 @@ class ComZmpController final : public BalanceController {
       section.cartesian = std::find(config.cartesian_arms.begin(), config.cartesian_arms.end(), s.name) !=
                           config.cartesian_arms.end();
       if (section.cartesian && s.kind != "arm") {
-        throw InputError("controller.com_zmp.cartesian_arms: '" + s.name + "' is a " + s.kind + " section, not an arm");
+        const auto at = std::find(config.cartesian_arms.begin(), config.cartesian_arms.end(), s.name);
+        context.Fail("cartesian_arms[" + std::to_string(at - config.cartesian_arms.begin()) + "]", "an arm section",
+                     "'" + s.name + "', a " + s.kind + " section");
       }
       sections_.push_back(section);
     }
-    for (const auto& name : config.cartesian_arms) {
-      if (FindSection(name) < 0) throw InputError("controller.com_zmp.cartesian_arms: no section named '" + name + "'");
+    for (std::size_t i = 0; i < config.cartesian_arms.size(); ++i) {
+      if (FindSection(config.cartesian_arms[i]) < 0) {
+        context.Fail("cartesian_arms[" + std::to_string(i) + "]", "a section of the model",
+                     "'" + config.cartesian_arms[i] + "'");
+      }
     }
     base_ = FindSection(config.support_leg);
     if (base_ < 0 || sections_[base_].kind != "leg") {
-      throw InputError("controller.com_zmp.support_leg: expected a leg section of the model, found '" +
-                       config.support_leg + "'");
+      context.Fail("support_leg", "a leg section of the model", "'" + config.support_leg + "'");
     }
     for (std::size_t i = 0; i < sections_.size(); ++i) {
       if (sections_[i].kind == "leg" && static_cast<int>(i) != base_) other_leg_ = static_cast<int>(i);

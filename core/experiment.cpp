@@ -66,10 +66,14 @@ ComponentChoice<Interface> ReadComponent(const ConfigSource& source, const YAML:
     }
     reader.Claim(name);
     std::any config = entry->read_config(source, item.second, key + "." + name);
-    if (name == choice.type) choice.config = config;
+    if (name == choice.type) {
+      choice.config = config;
+      choice.node.reset(item.second);
+    }
     out[name] = entry->write_config(config);
   }
   reader.Finish();
+  choice.key = key + "." + choice.type;
   if (!choice.config.has_value()) {
     choice.config = choice.entry->read_config(source, YAML::Node(YAML::NodeType::Map), key + "." + choice.type);
     out[choice.type] = choice.entry->write_config(choice.config);
@@ -88,6 +92,7 @@ ExperimentConfig ReadExperiment(const YAML::Node& root, const ConfigSource& sour
   reader.Finish();
 
   ExperimentConfig config;
+  config.source = std::make_shared<const ConfigSource>(source);
   config.description = top.description;
   config.seed = top.seed;
   config.duration = top.duration;

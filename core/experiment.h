@@ -5,6 +5,7 @@
 
 #include <any>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,8 @@ struct ComponentChoice {
   std::string type;
   const ComponentEntry<Interface>* entry = nullptr;
   std::any config;  ///< the typed config of `type`, every default filled in
+  std::string key;  ///< its section's key path, e.g. "plant.simbody_humanoid"
+  YAML::Node node;  ///< that section as read (undefined when the file has none)
 };
 
 struct LogConfig {
@@ -44,8 +47,23 @@ struct ExperimentConfig {
   LogConfig log;
 
   std::string source_file;  ///< the file it came from, as given
+  std::shared_ptr<const ConfigSource> source;  ///< the file and the overrides, for messages
   YAML::Node resolved;      ///< the whole config with every default filled in
 };
+
+/// What the component of `choice` is built with: the plant's facts (null while the plant itself
+/// is built) and where its section came from, for its constructor's errors.
+template <class Interface>
+BuildContext MakeBuildContext(const ExperimentConfig& config, const ComponentChoice<Interface>& choice,
+                              const PlantInfo* plant = nullptr, const RobotModel* robot_model = nullptr) {
+  BuildContext context;
+  context.plant = plant;
+  context.robot_model = robot_model;
+  context.key = choice.key;
+  context.source = config.source.get();
+  context.node.reset(choice.node);
+  return context;
+}
 
 /// Loads `file`, applies `overrides` ("key.path=value"), loads the plugins it lists and reads every
 /// section strictly. Throws InputError with FILE:LINE:COL, the key path, expected and found.

@@ -6,28 +6,34 @@
 
 namespace counterpoise {
 
-double MeanOver(const Trace& trace, int column, double t0, double t1) {
-  const int t = trace.Get("t");
+void MetricSeries::Append(double time, const Zmp& measured, const GroundTruth& truth) {
+  t.push_back(time);
+  zmp.push_back(measured.position);
+  com.push_back(truth.com.head<2>());
+  base.push_back(truth.base_position.head<2>());
+  if (!truth.hands.empty()) basket.push_back(truth.hands.front().basket.head<2>());
+}
+
+double MeanOver(const std::vector<double>& t, const std::vector<double>& values, double t0, double t1) {
   double sum = 0.0;
   std::size_t n = 0;
-  for (std::size_t r = 0; r < trace.rows(); ++r) {
-    const double time = trace.at(r, t);
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    const double time = t[r];
     if (time >= t0 && time <= t1) {
-      sum += trace.at(r, column);
+      sum += values[r];
       ++n;
     }
   }
   return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
 }
 
-std::vector<double> MovingAverage(const Trace& trace, int column, double window) {
-  const int t = trace.Get("t");
-  std::vector<double> out(trace.rows());
+std::vector<double> MovingAverage(const std::vector<double>& t, const std::vector<double>& values, double window) {
+  std::vector<double> out(t.size());
   double sum = 0.0;
   std::size_t first = 0;
-  for (std::size_t r = 0; r < trace.rows(); ++r) {
-    sum += trace.at(r, column);
-    while (trace.at(r, t) - trace.at(first, t) > window + 1e-12) sum -= trace.at(first++, column);
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    sum += values[r];
+    while (t[r] - t[first] > window + 1e-12) sum -= values[first++];
     out[r] = sum / static_cast<double>(r - first + 1);
   }
   return out;
@@ -64,40 +70,46 @@ bool InTransient(const ScheduleWindows& w, double t) {
   return false;
 }
 
+// One planar channel as its x and y components.
 struct Planar {
-  int x = -1, y = -1;
-  bool ok() const { return x >= 0 && y >= 0; }
+  std::vector<double> x, y;
+  bool ok() const { return !x.empty(); }
 };
 
-Planar Columns(const Trace& trace, const std::string& prefix) {
-  return {trace.Find(prefix + "_x"), trace.Find(prefix + "_y")};
+Planar Split(const std::vector<Eigen::Vector2d>& channel) {
+  Planar p;
+  for (const auto& v : channel) {
+    p.x.push_back(v.x());
+    p.y.push_back(v.y());
+  }
+  return p;
 }
 
 }  // namespace
 
-nlohmann::json ComputeMetrics(const Trace& trace, const PlantStatus& status, const PlantInfo& plant,
+nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& status, const PlantInfo& plant,
                               double duration) {
   nlohmann::json metrics;
   metrics["outcome"] = ToString(status.outcome);
   metrics["outcome_time_s"] = status.t;
   if (!status.message.empty()) metrics["outcome_message"] = status.message;
-  metrics["logged_rows"] = trace.rows();
-  if (trace.rows() == 0) return metrics;
+  metrics["logged_rows"] = series.size();
+  if (series.size() == 0) return metrics;
 
-  const int t = trace.Get("t");
+  const std::vector<double>& t = series.t;
   const ScheduleWindows w = CalcScheduleWindows(plant.payload_events, duration);
   auto reference = [&](const Planar& c) {
-    if (w.reference_end <= 0) return Eigen::Vector2d(trace.at(0, c.x), trace.at(0, c.y));
-    return Eigen::Vector2d(MeanOver(trace, c.x, w.reference_start, w.reference_end),
-                           MeanOver(trace, c.y, w.reference_start, w.reference_end));
+    if (w.reference_end <= 0) return Eigen::Vector2d(c.x[0], c.y[0]);
+    return Eigen::Vector2d(MeanOver(t, c.x, w.reference_start, w.reference_end),
+                           MeanOver(t, c.y, w.reference_start, w.reference_end));
   };
   const double count_from = std::min(1.0, duration);
 
   auto deviations = [&](const std::vector<double>& xs, const std::vector<double>& ys,
                         const Eigen::Vector2d& ref, const std::string& name) {
     double all = 0.0, steady = 0.0;
-    for (std::size_t r = 0; r < trace.rows(); ++r) {
-      const double time = trace.at(r, t);
+    for (std::size_t r = 0; r < t.size(); ++r) {
+      const double time = t[r];
       if (time < count_from) continue;
       const double d = std::hypot(xs[r] - ref.x(), ys[r] - ref.y());
       all = std::max(all, d);
@@ -106,32 +118,29 @@ nlohmann::json ComputeMetrics(const Trace& trace, const PlantStatus& status, con
     metrics[name + "_deviation_max_m"] = all;
     if (!plant.payload_events.empty()) metrics[name + "_deviation_steady_max_m"] = steady;
   };
-  auto column = [&](int c) {
-    std::vector<double> v(trace.rows());
-    for (std::size_t r = 0; r < trace.rows(); ++r) v[r] = trace.at(r, c);
-    return v;
-  };
 
-  const Planar com = Columns(trace, "true_com"), zmp = Columns(trace, "zmp"),
-               pelvis = Columns(trace, "true_pelvis"), basket = Columns(trace, "true_basket");
-  if (com.ok()) deviations(column(com.x), column(com.y), reference(com), "com");
+  // The ground truth channels a plant does not report (a plant without a base or a payload hand)
+  // stay empty, and so do the metrics that need them.
+  const Planar com = Split(series.com), zmp = Split(series.zmp), pelvis = Split(series.base),
+               basket = Split(series.basket);
+  if (com.ok()) deviations(com.x, com.y, reference(com), "com");
   if (zmp.ok()) {
-    deviations(MovingAverage(trace, zmp.x, 0.02), MovingAverage(trace, zmp.y, 0.02), reference(zmp), "zmp");
+    deviations(MovingAverage(t, zmp.x, 0.02), MovingAverage(t, zmp.y, 0.02), reference(zmp), "zmp");
     const Eigen::Vector2d ref = reference(zmp);
-    const Eigen::Vector2d last(MeanOver(trace, zmp.x, duration - 2.0, duration),
-                               MeanOver(trace, zmp.y, duration - 2.0, duration));
+    const Eigen::Vector2d last(MeanOver(t, zmp.x, duration - 2.0, duration),
+                               MeanOver(t, zmp.y, duration - 2.0, duration));
     if (!plant.payload_events.empty()) metrics["zmp_return_error_m"] = (last - ref).norm();
   }
 
   if (com.ok() && basket.ok() && w.has_plateau) {
-    Eigen::Vector2d u(trace.at(0, basket.x) - trace.at(0, com.x), trace.at(0, basket.y) - trace.at(0, com.y));
+    Eigen::Vector2d u(basket.x[0] - com.x[0], basket.y[0] - com.y[0]);
     if (u.norm() > 1e-9) {
       u.normalize();
       metrics["load_direction"] = {u.x(), u.y()};
       auto shift = [&](const Planar& c, const std::string& name) {
         if (!c.ok()) return;
-        const Eigen::Vector2d plateau(MeanOver(trace, c.x, w.plateau_start, w.plateau_end),
-                                      MeanOver(trace, c.y, w.plateau_start, w.plateau_end));
+        const Eigen::Vector2d plateau(MeanOver(t, c.x, w.plateau_start, w.plateau_end),
+                                      MeanOver(t, c.y, w.plateau_start, w.plateau_end));
         metrics[name + "_shift_toward_load_plateau_m"] = (plateau - reference(c)).dot(u);
       };
       shift(com, "com");

@@ -1,18 +1,33 @@
 // The experiment metrics, defined once and used by every experiment (docs/config.md, "Metrics").
 #pragma once
 
+#include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <vector>
 
 #include "core/plant.h"
-#include "core/trace.h"
+#include "core/types.h"
 
 namespace counterpoise {
 
-/// Mean of `column` over rows with t0 <= t <= t1; NaN when there are none.
-double MeanOver(const Trace& trace, int column, double t0, double t1);
+/// What the metrics read of a run, one sample per logged row: the measured ZMP, and ground truth
+/// by its type (GroundTruth), never by a plant's trace column names.
+struct MetricSeries {
+  std::vector<double> t;
+  std::vector<Eigen::Vector2d> zmp;     ///< measured ZMP [m]
+  std::vector<Eigen::Vector2d> com;     ///< true whole-body CoM, ground projection [m]
+  std::vector<Eigen::Vector2d> base;    ///< true base (pelvis) position, ground projection [m]
+  std::vector<Eigen::Vector2d> basket;  ///< the first payload hand's basket; empty without a hand [m]
 
-/// `column` smoothed by a trailing moving average over `window` seconds.
-std::vector<double> MovingAverage(const Trace& trace, int column, double window);
+  void Append(double t, const Zmp& measured, const GroundTruth& truth);
+  std::size_t size() const { return t.size(); }
+};
+
+/// Mean of `values` over the samples with t0 <= t <= t1; NaN when there are none.
+double MeanOver(const std::vector<double>& t, const std::vector<double>& values, double t0, double t1);
+
+/// `values` smoothed by a trailing moving average over `window` seconds.
+std::vector<double> MovingAverage(const std::vector<double>& t, const std::vector<double>& values, double window);
 
 /// Time windows of the payload schedule that the metrics use.
 struct ScheduleWindows {
@@ -24,7 +39,7 @@ struct ScheduleWindows {
 };
 ScheduleWindows CalcScheduleWindows(const std::vector<PayloadEventInfo>& events, double duration);
 
-/// The metrics of a run: its outcome, and every metric whose trace columns the run has:
+/// The metrics of a run: its outcome, and every metric whose channels the plant reports:
 ///  - reference: each quantity's mean over 1.0–2.5 s;
 ///  - load direction: the horizontal unit vector from the true CoM's to the basket's ground
 ///    projection at t = 0;
@@ -34,7 +49,7 @@ ScheduleWindows CalcScheduleWindows(const std::vector<PayloadEventInfo>& events,
 ///    (the ZMP after a 20 ms moving average); *_steady_max_m: the same, counting only from 1 s
 ///    after each load or unload ends;
 ///  - zmp_return_error_m: distance of the ZMP's mean over the last 2 s from the reference.
-nlohmann::json ComputeMetrics(const Trace& trace, const PlantStatus& status, const PlantInfo& plant,
+nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& status, const PlantInfo& plant,
                               double duration);
 
 }  // namespace counterpoise

@@ -56,6 +56,44 @@ Registry<BalanceController>& GetRegistry<BalanceController>() {
   return registry;
 }
 
+std::string BuildContext::KeyPath(const std::string& sub) const {
+  if (key.empty()) return sub;
+  if (sub.empty()) return key;
+  return key + (sub.front() == '[' ? "" : ".") + sub;
+}
+
+void BuildContext::Fail(const std::string& sub, const std::string& expected, const std::string& found) const {
+  // The node of `sub`, as deep as the section has it: "payloads[2].hand" → node["payloads"][2]["hand"].
+  YAML::Node at;
+  at.reset(node);
+  std::size_t i = 0;
+  while (i < sub.size() && at.IsDefined()) {
+    YAML::Node next;
+    if (sub[i] == '.') {
+      ++i;
+      continue;
+    }
+    if (sub[i] == '[') {
+      const std::size_t close = sub.find(']', i);
+      if (close == std::string::npos) break;
+      const std::size_t index = std::stoul(sub.substr(i + 1, close - i - 1));
+      if (!at.IsSequence() || index >= at.size()) break;
+      next.reset(at[index]);
+      i = close + 1;
+    } else {
+      const std::size_t end = sub.find_first_of(".[", i);
+      const std::string name = sub.substr(i, end == std::string::npos ? std::string::npos : end - i);
+      if (!at.IsMap() || !at[name].IsDefined()) break;
+      next.reset(at[name]);
+      i = end == std::string::npos ? sub.size() : end;
+    }
+    at.reset(next);
+  }
+  const std::string path = KeyPath(sub);
+  const std::string where = source != nullptr ? source->Locate(path, at) : std::string("<config>");
+  throw InputError(where + ": " + path + ": expected " + expected + ", found " + found);
+}
+
 template <class Interface>
 std::unique_ptr<Interface> CreateComponent(const ComponentEntry<Interface>& entry,
                                            const std::any& config, const BuildContext& context) {

@@ -24,7 +24,7 @@
 
 /// Version of the plugin ABI: bump on any change to the interfaces or the registry's structures.
 #ifndef COUNTERPOISE_PLUGIN_API_VERSION
-#define COUNTERPOISE_PLUGIN_API_VERSION 2
+#define COUNTERPOISE_PLUGIN_API_VERSION 3
 #endif
 
 namespace counterpoise {
@@ -34,10 +34,22 @@ inline constexpr const char* kPluginApiVersionSymbol = "counterpoise_plugin_api_
 /// The API version of this build.
 inline constexpr int kPluginApiVersion = COUNTERPOISE_PLUGIN_API_VERSION;
 
-/// What a component may look at when it is built (after the plant).
+/// What a component may look at when it is built (after the plant), and where its config came
+/// from, so that a constructor's errors name their key the way the config reader's do.
 struct BuildContext {
   const PlantInfo* plant = nullptr;         ///< null when the plant itself is being built
   const RobotModel* robot_model = nullptr;  ///< the plant's robot description, if it has one
+  std::string key;                          ///< the component's section, e.g. "plant.simbody_humanoid"
+  const ConfigSource* source = nullptr;     ///< the file and overrides it was read from; null: none
+  YAML::Node node;                          ///< the section as read (its line and column)
+
+  /// The full key path of `sub` in the section: "plant.simbody_humanoid.payloads[2].hand".
+  std::string KeyPath(const std::string& sub) const;
+
+  /// Throws an InputError at key `sub` of the section (e.g. "payloads[2].hand"), worded like the
+  /// config reader's: "FILE:LINE:COL: plant.simbody_humanoid.payloads[2].hand: expected E, found F"
+  /// (or "--set TEXT: ..." for a value set on the command line).
+  [[noreturn]] void Fail(const std::string& sub, const std::string& expected, const std::string& found) const;
 };
 
 template <class Interface>

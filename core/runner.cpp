@@ -44,10 +44,13 @@ int RunSummary::exit_code() const {
 
 Components BuildComponents(const ExperimentConfig& config) {
   Components c;
-  c.plant = CreateComponent(*config.plant.entry, config.plant.config, BuildContext{});
-  const BuildContext context{&c.plant->info(), c.plant->robot_model()};
-  c.estimator = CreateComponent(*config.estimator.entry, config.estimator.config, context);
-  c.controller = CreateComponent(*config.controller.entry, config.controller.config, context);
+  c.plant = CreateComponent(*config.plant.entry, config.plant.config, MakeBuildContext(config, config.plant));
+  const PlantInfo* info = &c.plant->info();
+  const RobotModel* model = c.plant->robot_model();
+  c.estimator = CreateComponent(*config.estimator.entry, config.estimator.config,
+                                MakeBuildContext(config, config.estimator, info, model));
+  c.controller = CreateComponent(*config.controller.entry, config.controller.config,
+                                 MakeBuildContext(config, config.controller, info, model));
   return c;
 }
 
@@ -203,7 +206,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       }
       for (const auto& name : c.estimator->TraceColumns()) columns.push_back("est_" + name + suffix);
     }
-    Trace trace(columns);
+    MetricSeries series;
     auto trace_csv = std::make_unique<CsvWriter>(folder.TemporaryPath("trace.csv"), columns);
     std::vector<std::unique_ptr<CsvWriter>> wrist_csv;
     if (config.log.wrist_samples) {
@@ -291,7 +294,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
           append_estimate(estimates[w]);
           c.estimator->AppendTrace(*estimator_states[w], &row);
         }
-        trace.Append(row);
+        series.Append(t, sensors.zmp, truth);
         trace_csv->Write(row);
       }
       if (!status.ok()) break;
@@ -312,7 +315,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       wrist_csv[w]->Close();
       folder.Commit(info.wrist_sensors[w] + ".csv");
     }
-    nlohmann::json metrics = ComputeMetrics(trace, status, info, config.duration);
+    nlohmann::json metrics = ComputeMetrics(series, status, info, config.duration);
     const ScreenCounts& counts = screen.counts();
     metrics["wrist_samples_nonfinite"] = counts.wrist_nonfinite;
     metrics["wrist_samples_stale"] = counts.wrist_stale;

@@ -267,17 +267,19 @@ class ComponentCheck {
     const std::string plant_key = CanonicalYaml(config.resolved["plant"]);
     auto it = plants_.find(plant_key);
     if (it == plants_.end()) {
-      it = plants_.emplace(plant_key, CreateComponent(*config.plant.entry, config.plant.config, BuildContext{})).first;
+      it = plants_.emplace(plant_key, CreateComponent(*config.plant.entry, config.plant.config,
+                                                      MakeBuildContext(config, config.plant))).first;
     }
     const Plant& plant = *it->second;
-    const BuildContext context{&plant.info(), plant.robot_model()};
     const std::string estimator_key = plant_key + "\n---\n" + CanonicalYaml(config.resolved["estimator"]);
     if (estimators_.insert(estimator_key).second) {
-      CreateComponent(*config.estimator.entry, config.estimator.config, context);
+      CreateComponent(*config.estimator.entry, config.estimator.config,
+                      MakeBuildContext(config, config.estimator, &plant.info(), plant.robot_model()));
     }
     const std::string controller_key = plant_key + "\n---\n" + CanonicalYaml(config.resolved["controller"]);
     if (controllers_.insert(controller_key).second) {
-      CreateComponent(*config.controller.entry, config.controller.config, context);
+      CreateComponent(*config.controller.entry, config.controller.config,
+                      MakeBuildContext(config, config.controller, &plant.info(), plant.robot_model()));
     }
   }
 

@@ -402,7 +402,7 @@ class HumanoidPlant final : public Plant {
  public:
   using Config = HumanoidConfig;
 
-  explicit HumanoidPlant(const Config& config)
+  HumanoidPlant(const Config& config, const BuildContext& context)
       : config_(config), model_(LoadRobotModel(config.model)), matter_(system_), forces_(system_) {
     const RobotDescription& robot = model_.robot;
     const ModelDescription& desc = model_.description;
@@ -484,9 +484,9 @@ class HumanoidPlant final : public Plant {
     }
     contact_ = std::make_unique<StictionContact>(system_, spheres, config.contact);
 
-    AddPayloads(config);
+    AddPayloads(config, context);
     SimTK::Force::Custom(forces_, new SupportForce(&payloads_, kGravity));
-    for (std::size_t i = 0; i < config.faults.bump.size(); ++i) AddBump(config.faults.bump[i], i);
+    for (std::size_t i = 0; i < config.faults.bump.size(); ++i) AddBump(config.faults.bump[i], i, context);
 
     system_.realizeTopology();
 
@@ -641,8 +641,7 @@ class HumanoidPlant final : public Plant {
 
   // The payload hands in use (config.hands, or the model's first) and the payload bodies of their
   // schedule, out of the basket (floating, weightless) until an event puts them in.
-  void AddPayloads(const Config& config) {
-    const std::string key = "plant.simbody_humanoid.";
+  void AddPayloads(const Config& config, const BuildContext& context) {
     const std::vector<HandDescription>& described = model_.description.payload_hands;
     std::vector<std::string> names = config.hands;
     if (names.empty() && !described.empty()) names.push_back(described.front().sensor);
@@ -652,11 +651,11 @@ class HumanoidPlant final : public Plant {
       std::string known;
       for (const auto& h : described) known += (known.empty() ? "" : ", ") + h.sensor;
       if (hand == described.end()) {
-        throw InputError(key + "hands[" + std::to_string(i) + "]: expected a payload hand of the model (" +
-                         (known.empty() ? "none" : known) + "), found '" + names[i] + "'");
+        context.Fail("hands[" + std::to_string(i) + "]", "a payload hand of the model (" + (known.empty() ? "none" : known) + ")",
+                     "'" + names[i] + "'");
       }
       if (std::find(names.begin(), names.begin() + static_cast<std::ptrdiff_t>(i), names[i]) != names.begin() + static_cast<std::ptrdiff_t>(i)) {
-        throw InputError(key + "hands[" + std::to_string(i) + "]: expected each hand once, found '" + names[i] + "' again");
+        context.Fail("hands[" + std::to_string(i) + "]", "each hand once", "'" + names[i] + "' again");
       }
       PayloadHand h;
       for (std::size_t s = 0; s < sensors_.size(); ++s) {
@@ -668,13 +667,12 @@ class HumanoidPlant final : public Plant {
     }
     for (std::size_t i = 0; i < config.payloads.size(); ++i) {
       const PayloadEventConfig& e = config.payloads[i];
-      const std::string where = key + "payloads[" + std::to_string(i) + "].hand";
+      const std::string where = "payloads[" + std::to_string(i) + "].hand";
       const auto named = e.hand.empty() ? names.begin() : std::find(names.begin(), names.end(), e.hand);
       if (named == names.end()) {
         std::string in_use;
         for (const auto& n : names) in_use += (in_use.empty() ? "" : ", ") + n;
-        throw InputError(where + ": expected one of the hands in use (" + (in_use.empty() ? "none" : in_use) +
-                         "), found '" + e.hand + "'");
+        context.Fail(where, "one of the hands in use (" + (in_use.empty() ? "none" : in_use) + ")", "'" + e.hand + "'");
       }
       const std::size_t hand = static_cast<std::size_t>(named - names.begin());
       auto it = std::find_if(payloads_.begin(), payloads_.end(), [&](const PayloadBody& p) { return p.name == e.name; });
@@ -691,23 +689,22 @@ class HumanoidPlant final : public Plant {
         payloads_.push_back(p);
         it = payloads_.end() - 1;
       } else if (it->hand != hand) {
-        throw InputError(where + ": expected '" + names[it->hand] + "', the hand that holds '" + e.name +
-                         "', found '" + names[hand] + "'");
+        context.Fail(where, "'" + names[it->hand] + "', the hand that holds '" + e.name + "'", "'" + names[hand] + "'");
       }
       it->timeline.push_back({e.time, e.duration, e.action == "load"});
       info_.payload_events.push_back({e.name, static_cast<int>(hand), e.time, e.duration, it->mass, e.action == "load"});
     }
   }
 
-  void AddBump(const BumpFault& bump, std::size_t index) {
-    const std::string where = "plant.simbody_humanoid.faults.bump[" + std::to_string(index) + "].link";
+  void AddBump(const BumpFault& bump, std::size_t index, const BuildContext& context) {
+    const std::string where = "faults.bump[" + std::to_string(index) + "].link";
     int link = -1;
     if (bump.link.empty()) {
-      if (hands_.empty()) throw InputError(where + ": expected a link name, as the model has no payload wrist sensor");
+      if (hands_.empty()) context.Fail(where, "a link name, as the model has no payload hand", "none");
       link = sensors_[hands_.front().sensor].link;
     } else {
       link = model_.robot.FindLink(bump.link);
-      if (link < 0) throw InputError(where + ": expected a link of the model, found '" + bump.link + "'");
+      if (link < 0) context.Fail(where, "a link of the model", "'" + bump.link + "'");
     }
     SimTK::Force::Custom(forces_, new TimedForce(link_body_[link], {bump.start, bump.duration, 0.0,
                                                                     ToSimTK(bump.force), Vec3(0)}));

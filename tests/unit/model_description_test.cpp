@@ -375,11 +375,44 @@ TEST(ModelDescription, RejectsNamesMissingFromTheUrdf) {
   EXPECT_THAT(ErrorOfMahru(Replace(yaml, "imu_link: pelvis", "imu_link: imu")),
               ContainsRegex("imu_link: expected a link of mahru\\.urdf, found 'imu'"));
   EXPECT_THAT(ErrorOfMahru(Replace(yaml, "sensor: wrist_right", "sensor: wrist_rite")),
-              ContainsRegex("payload_hand\\.sensor: expected the name of one of the sensors, found 'wrist_rite'"));
+              ContainsRegex("payload_hands\\[0\\]\\.sensor: expected the name of one of the sensors, found 'wrist_rite'"));
   EXPECT_THAT(ErrorOfMahru(Replace(yaml, "link: basket", "link: l_hand")),
-              ContainsRegex("payload_hand\\.link: expected a link at or beyond sensor 'wrist_right''s link 'r_hand', found 'l_hand'"));
+              ContainsRegex("payload_hands\\[0\\]\\.link: expected a link at or beyond sensor 'wrist_right''s link 'r_hand', found 'l_hand'"));
+  EXPECT_THAT(ErrorOfMahru(Replace(yaml, "sensor: wrist_left, link: l_hand", "sensor: wrist_right, link: basket")),
+              ContainsRegex("mahru\\.yaml:[0-9]+:[0-9]+: payload_hands\\[1\\]\\.sensor: expected a sensor that no other payload "
+                            "hand has, found 'wrist_right' again"));
   EXPECT_THAT(ErrorOfMahru(Replace(yaml, "name: ankle_right", "name: ankle_left")),
               ContainsRegex("sensors\\[1\\]\\.name: expected a sensor name used once, found 'ankle_left' again"));
+}
+
+// The single payload_hand map of a description reads as its first payload hand, before any of
+// payload_hands; Mahru's description lists two.
+TEST(ModelDescription, ReadsOnePayloadHandOrMany) {
+  const std::vector<HandDescription> hands = LoadRobotModel("mahru").description.payload_hands;
+  ASSERT_EQ(hands.size(), 2u);
+  EXPECT_EQ(hands[0].sensor, "wrist_right");
+  EXPECT_EQ(hands[0].link, "basket");
+  EXPECT_EQ(hands[1].sensor, "wrist_left");
+  EXPECT_EQ(hands[1].link, "l_hand");
+
+  const std::string yaml = MahruYaml();
+  const auto from = yaml.find("payload_hands:");
+  const auto to = yaml.find("\nsections:");
+  ASSERT_NE(from, std::string::npos);
+  ASSERT_NE(to, std::string::npos);
+  const std::string single = yaml.substr(0, from) +
+                             "payload_hand:\n  sensor: wrist_right\n  link: basket\n  basket: [0, 0, -0.03]\n"
+                             "payload_hands:\n  - {sensor: wrist_left, link: l_hand, basket: [0, 0, -0.12]}\n" +
+                             yaml.substr(to);
+  const fs::path dir = testing::FreshDir("single_hand");
+  testing::WriteText(dir / "mahru.yaml", single);
+  testing::WriteText(dir / "mahru.urdf", MahruUrdf());
+  const ModelDescription d = LoadRobotModel((dir / "mahru.yaml").string()).description;
+  ASSERT_EQ(d.payload_hands.size(), 2u);
+  EXPECT_EQ(d.payload_hands[0].sensor, "wrist_right");
+  EXPECT_EQ(d.payload_hands[0].basket, Eigen::Vector3d(0, 0, -0.03));
+  EXPECT_EQ(d.payload_hands[1].sensor, "wrist_left");
+  EXPECT_TRUE(d.payload_hand.sensor.empty()) << "the map is payload_hands[0] once loaded";
 }
 
 TEST(ModelDescription, RejectsServoPatternsThatMissJoints) {
