@@ -214,9 +214,9 @@ TEST_F(EstimateTimeout, HoldsThenFallsBackOncePerEpisodeAndResumes) {
   const std::string out = ::testing::internal::GetCapturedStdout();
   EXPECT_EQ(Count(out, "augmentation off"), 2) << out;
   EXPECT_EQ(Count(out, "augmentation on"), 1) << out;
-  EXPECT_EQ(Count(out, "com_zmp: no valid payload estimate since t = 2.000 s; augmentation off (estimate_timeout 1 s)"), 1) << out;
+  EXPECT_EQ(Count(out, "com_zmp: no valid payload estimate of wrist_right since t = 2.000 s; augmentation off (estimate_timeout 1 s)"), 1) << out;
   EXPECT_EQ(Count(out, "since t = 5.000 s"), 1) << out;
-  EXPECT_EQ(Count(out, "valid payload estimate again at t = 4.000 s"), 1) << out;
+  EXPECT_EQ(Count(out, "valid payload estimate of wrist_right again at t = 4.000 s"), 1) << out;
 }
 
 // An estimator that never had a valid estimate has nothing to fall back from; with

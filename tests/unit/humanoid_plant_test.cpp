@@ -239,5 +239,63 @@ TEST(HumanoidPlant, MissingModelIsBadInput) {
   EXPECT_THROW(BuildComponents(config), InputError);
 }
 
+// The hands in use and the hand a payload event names are checked when the plant is built, and
+// the error names the key, the file, the line and the column as the config reader's do (or the
+// --set that gave the value).
+TEST(HumanoidPlant, PayloadHandsAreCheckedWhereTheyAreWritten) {
+  const auto dir = testing::FreshDir("hands");
+  auto error_of = [&](const std::string& plant_keys, const std::vector<std::string>& overrides = {}) {
+    testing::WriteText(dir / "exp.yaml", HumanoidYaml("mahru", 0.1, plant_keys));
+    try {
+      BuildComponents(LoadExperiment((dir / "exp.yaml").string(), overrides));
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(error_of("    hands: [wrist_right, wrist_left]\n"), "no error");
+  EXPECT_THAT(error_of("    hands: [wrist_right, wrist_lft]\n"),
+              ::testing::ContainsRegex("exp\\.yaml:8:26: plant\\.simbody_humanoid\\.hands\\[1\\]: expected a payload hand "
+                                       "of the model \\(wrist_right, wrist_left\\), found 'wrist_lft'"));
+  EXPECT_THAT(error_of("    payloads: [{time: 1, name: cup, action: load, hand: wrist_left}]\n"),
+              ::testing::ContainsRegex("exp\\.yaml:8:[0-9]+: plant\\.simbody_humanoid\\.payloads\\[0\\]\\.hand: expected one of "
+                                       "the hands in use \\(wrist_right\\), found 'wrist_left'"));
+  EXPECT_THAT(error_of("    hands: [wrist_right, wrist_left]\n"
+                       "    payloads: [{time: 1, name: cup, action: load, hand: wrist_left},\n"
+                       "               {time: 2, name: cup, action: unload, hand: wrist_right}]\n"),
+              HasSubstr("plant.simbody_humanoid.payloads[1].hand: expected 'wrist_left', the hand that holds 'cup', "
+                        "found 'wrist_right'"));
+  EXPECT_THAT(error_of("", {"plant.simbody_humanoid.hands=[wrist_lft]"}),
+              HasSubstr("--set plant.simbody_humanoid.hands=[wrist_lft]: plant.simbody_humanoid.hands[0]: expected"));
+}
+
+// One hand, the default: the plant senses one wrist, and a second hand adds its own sample, tool
+// and truth, in the order of `hands`.
+TEST(HumanoidPlant, EachHandInUseHasItsWristSampleToolAndTruth) {
+  const auto dir = testing::FreshDir("two_hands_plant");
+  testing::WriteText(dir / "exp.yaml",
+                     HumanoidYaml("mahru", 0.1, "    hands: [wrist_right, wrist_left]\n"
+                                               "    payloads: [{time: 0, duration: 0, name: cup, mass: 0.8, "
+                                               "action: load, hand: wrist_left}]\n"));
+  Components c = BuildComponents(LoadExperiment((dir / "exp.yaml").string(), {}));
+  const PlantInfo& info = c.plant->info();
+  ASSERT_EQ(info.wrist_sensors, (std::vector<std::string>{"wrist_right", "wrist_left"}));
+  ASSERT_EQ(info.wrist_tool_mass.size(), 2u);
+  EXPECT_NEAR(info.wrist_tool_mass[0], 1.0, 1e-12) << "hand and basket";
+  EXPECT_NEAR(info.wrist_tool_mass[1], 0.5, 1e-12) << "the left hand alone";
+  ASSERT_EQ(info.payload_events.size(), 1u);
+  EXPECT_EQ(info.payload_events[0].hand, 1);
+  const RandomStreams random(1);
+  auto sim = c.plant->AllocateState(RunContext{&random});
+  ASSERT_TRUE(sim->AdvanceTo(0.05).ok());
+  EXPECT_EQ(sim->Sense().wrists.size(), 2u);
+  const GroundTruth truth = sim->Truth();
+  ASSERT_EQ(truth.hands.size(), 2u);
+  EXPECT_EQ(truth.hands[0].payload_mass, 0.0);
+  EXPECT_NEAR(truth.hands[1].payload_mass, 0.8, 1e-12);
+  // The cup sits at the left hand's basket point, below the sensor.
+  EXPECT_NEAR(truth.hands[1].payload_com.z(), -0.12, 1e-9) << truth.hands[1].payload_com.transpose();
+}
+
 }  // namespace
 }  // namespace counterpoise
