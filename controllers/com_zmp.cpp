@@ -3,10 +3,9 @@
 // Choi, Kim, Oh, You, IEEE T-RO 23(6), 2007) or, for ablation, a plain whole-body damped
 // pseudo-inverse. With augmentation (eq. 8–9) the object estimated in each payload hand joins that
 // hand as a point mass, so the model CoM is the CoM of robot and objects, and the references never
-// change. A
-// change of the estimate is partly fed forward (eq. 5 alone takes a load back only at the rate
-// K_G − K_z), with the acceleration bounded by ZMP budgets; without a valid estimate for
-// estimate_timeout, augmentation falls back to none until one returns.
+// change. A change of an estimate is partly fed forward (eq. 5 alone takes a load back only at
+// the rate K_G − K_z), with the acceleration bounded by ZMP budgets; without a valid estimate of a
+// hand for estimate_timeout, that hand's augmentation falls back to none until one returns.
 // Derivation in the code's notation: docs/mecom.md.
 #include <spdlog/spdlog.h>
 

@@ -294,6 +294,8 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
           append_estimate(estimates[w]);
           c.estimator->AppendTrace(*estimator_states[w], &row);
         }
+        CP_CHECK(row.size() == columns.size(), "trace row of " + std::to_string(row.size()) + " values for " +
+                                                   std::to_string(columns.size()) + " columns");
         series.Append(t, sensors.zmp, truth);
         trace_csv->Write(row);
       }

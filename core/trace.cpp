@@ -3,33 +3,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
 
 #include "core/errors.h"
 
 namespace counterpoise {
-
-Trace::Trace(std::vector<std::string> columns) : columns_(std::move(columns)) {}
-
-int Trace::Find(const std::string& name) const {
-  for (std::size_t i = 0; i < columns_.size(); ++i) {
-    if (columns_[i] == name) return static_cast<int>(i);
-  }
-  return -1;
-}
-
-int Trace::Get(const std::string& name) const {
-  const int i = Find(name);
-  if (i < 0) throw std::out_of_range("the trace has no column '" + name + "'");
-  return i;
-}
-
-void Trace::Append(const std::vector<double>& row) {
-  CP_CHECK(row.size() == columns_.size(),
-           "trace row of " + std::to_string(row.size()) + " values for " +
-               std::to_string(columns_.size()) + " columns");
-  values_.insert(values_.end(), row.begin(), row.end());
-}
 
 std::string FormatNumber(double value) {
   if (std::isnan(value)) return "nan";

@@ -1,4 +1,4 @@
-// The per-tick trace of a run: named columns, kept in memory for the metrics and streamed to CSV.
+// The per-tick trace of a run, streamed to CSV: numbers in their shortest round-trip form.
 #pragma once
 
 #include <cstdio>
@@ -7,26 +7,6 @@
 #include <vector>
 
 namespace counterpoise {
-
-class Trace {
- public:
-  explicit Trace(std::vector<std::string> columns);
-
-  const std::vector<std::string>& columns() const { return columns_; }
-  /// Index of a column, or -1.
-  int Find(const std::string& name) const;
-  /// Index of a column; throws std::out_of_range naming it.
-  int Get(const std::string& name) const;
-  bool Has(const std::string& name) const { return Find(name) >= 0; }
-
-  void Append(const std::vector<double>& row);
-  std::size_t rows() const { return columns_.empty() ? 0 : values_.size() / columns_.size(); }
-  double at(std::size_t row, int column) const { return values_[row * columns_.size() + column]; }
-
- private:
-  std::vector<std::string> columns_;
-  std::vector<double> values_;
-};
 
 /// Shortest text that reads back to the same double ("nan", "inf" and "-inf" for the rest).
 std::string FormatNumber(double value);
