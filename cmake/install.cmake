@@ -24,6 +24,9 @@ install(FILES ${COUNTERPOISE_CORE_HEADERS} ${CMAKE_BINARY_DIR}/generated/core/bu
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/plants/models/
   DESTINATION ${CMAKE_INSTALL_DATADIR}/counterpoise/models)
+# The scenarios of `counterpoise evaluate-estimators`.
+install(FILES ${CMAKE_SOURCE_DIR}/experiments/estimators/scenarios.yaml
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/counterpoise/experiments/estimators)
 
 install(EXPORT counterpoiseTargets NAMESPACE counterpoise:: DESTINATION ${COUNTERPOISE_CMAKE_DIR})
 configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/counterpoise-config.cmake.in

@@ -49,4 +49,5 @@ set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 target_compile_options(counterpoise_cli PRIVATE ${COUNTERPOISE_WARNINGS})
 target_link_libraries(counterpoise_cli PRIVATE counterpoise CLI11::CLI11 yaml-cpp)
-target_compile_definitions(counterpoise_cli PRIVATE COUNTERPOISE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+target_compile_definitions(counterpoise_cli PRIVATE COUNTERPOISE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts"
+  COUNTERPOISE_EXPERIMENTS_DIR="${CMAKE_SOURCE_DIR}/experiments")

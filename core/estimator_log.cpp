@@ -15,6 +15,7 @@
 #include "core/errors.h"
 #include "core/result_folder.h"
 #include "core/sensor_screen.h"
+#include "core/trace.h"
 
 namespace counterpoise {
 namespace {
@@ -90,6 +91,135 @@ const std::vector<std::string>& WristLogMotionColumns() {
   return columns;
 }
 
+namespace {
+
+std::string Trim(const std::string& text) {
+  const auto first = text.find_first_not_of(" \t\r");
+  if (first == std::string::npos) return "";
+  return text.substr(first, text.find_last_not_of(" \t\r") - first + 1);
+}
+
+constexpr const char* kHeaderKeys = "sensor, tool_mass, tool_com, tool_inertia";
+
+// The numbers of a header value, `count` of them, comma-separated.
+std::vector<double> HeaderNumbers(const std::string& where, const std::string& key, const std::string& value,
+                                  std::size_t count, const char* meaning) {
+  std::vector<double> numbers;
+  std::stringstream s(value);
+  bool ok = !value.empty();
+  for (std::string cell; ok && std::getline(s, cell, ',');) {
+    cell = Trim(cell);
+    char* end = nullptr;
+    const double v = std::strtod(cell.c_str(), &end);
+    ok = !cell.empty() && *end == '\0' && std::isfinite(v);
+    numbers.push_back(v);
+  }
+  if (!ok || numbers.size() != count || (!value.empty() && value.back() == ',')) {
+    throw InputError(where + ": " + key + ": expected " + std::to_string(count) + " finite number" +
+                     (count == 1 ? "" : "s") + ", comma-separated (" + meaning + "), found '" + value + "'");
+  }
+  return numbers;
+}
+
+// The header lines, and the first line after them (the column names) with its file line.
+WristLogHeader ParseHeaderLines(std::istream& in, const std::string& path, std::string* column_line) {
+  WristLogHeader header;
+  std::map<std::string, long> seen;
+  double mass = 0.0;
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  Eigen::Matrix<double, 6, 1> inertia = Eigen::Matrix<double, 6, 1>::Zero();
+  std::string line;
+  for (long row = 1;; ++row) {
+    if (!std::getline(in, line)) {
+      throw InputError(path + ":" + std::to_string(row) +
+                       (row == 1 ? ": empty file, expected a header row"
+                                 : ": expected the column names after the '#' header lines, found the end of the file"));
+    }
+    if (line.empty() || line[0] != '#') {
+      header.column_row = row;
+      *column_line = line;
+      break;
+    }
+    const std::string where = path + ":" + std::to_string(row);
+    const std::string body = line.substr(1);
+    const auto colon = body.find(':');
+    const std::string key = Trim(body.substr(0, colon));
+    if (colon == std::string::npos || key.empty()) {
+      throw InputError(where + ": expected a header line '# key: value' (keys: " + kHeaderKeys + "), found '" +
+                       Trim(line) + "'");
+    }
+    const std::string value = Trim(body.substr(colon + 1));
+    if (seen.count(key) != 0) {
+      throw InputError(where + ": " + key + ": expected each header key once, found it again (first on line " +
+                       std::to_string(seen[key]) + ")");
+    }
+    seen[key] = row;
+    if (key == "sensor") {
+      if (value.empty()) throw InputError(where + ": sensor: expected the sensor's name, found nothing");
+      header.sensor = value;
+    } else if (key == "tool_mass") {
+      mass = HeaderNumbers(where, key, value, 1, "kg")[0];
+      if (mass < 0) throw InputError(where + ": tool_mass: expected a mass >= 0 kg, found '" + value + "'");
+    } else if (key == "tool_com") {
+      const auto v = HeaderNumbers(where, key, value, 3, "x, y, z in the sensor frame [m]");
+      com = Eigen::Vector3d(v[0], v[1], v[2]);
+    } else if (key == "tool_inertia") {
+      const auto v = HeaderNumbers(where, key, value, 6, "xx, yy, zz, xy, xz, yz about the tool's CoM [kg m^2]");
+      for (int k = 0; k < 6; ++k) inertia[k] = v[k];
+    } else {
+      throw InputError(where + ": expected a header key among " + kHeaderKeys + ", found '" + key + "'");
+    }
+  }
+  const char* tool_keys[] = {"tool_mass", "tool_com", "tool_inertia"};
+  std::string given, missing;
+  long first_given = 0;
+  for (const char* key : tool_keys) {
+    const auto it = seen.find(key);
+    std::string& list = it == seen.end() ? missing : given;
+    list += (list.empty() ? "" : ", ") + std::string(key);
+    if (it != seen.end() && (first_given == 0 || it->second < first_given)) first_given = it->second;
+  }
+  if (!given.empty() && !missing.empty()) {
+    throw InputError(path + ":" + std::to_string(first_given) + ": the tool is given in part (" + given +
+                     " without " + missing + "); expected tool_mass, tool_com and tool_inertia together, or none");
+  }
+  if (!given.empty()) {
+    RigidBodyInertia tool;
+    tool.mass = mass;
+    tool.com = com;
+    tool.inertia = InertiaFromVector(inertia);
+    header.tool = tool;
+  }
+  return header;
+}
+
+}  // namespace
+
+std::string FormatWristLogHeader(const std::string& sensor, const RigidBodyInertia* tool) {
+  std::string text = "# sensor: " + sensor + "\n";
+  if (tool != nullptr) {
+    const Eigen::Matrix3d& I = tool->inertia;
+    text += "# tool_mass: " + FormatNumber(tool->mass) + "\n";
+    text += "# tool_com: " + FormatNumber(tool->com.x()) + ", " + FormatNumber(tool->com.y()) + ", " +
+            FormatNumber(tool->com.z()) + "\n";
+    text += "# tool_inertia: ";
+    const double values[] = {I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)};
+    for (int k = 0; k < 6; ++k) text += (k ? ", " : "") + FormatNumber(values[k]);
+    text += "\n";
+  }
+  return text;
+}
+
+WristLogHeader ParseWristLogHeader(std::istream& in, const std::string& path) {
+  std::string column_line;
+  return ParseHeaderLines(in, path, &column_line);
+}
+
+WristLogHeader ReadWristLogHeader(const std::string& path) {
+  std::ifstream in = OpenCsv(path, "a wrist log");
+  return ParseWristLogHeader(in, path);
+}
+
 WristLog ReadWristLog(const std::string& path, bool need_motion) {
   std::ifstream in = OpenCsv(path, "a wrist log");
   return ParseWristLog(in, path, need_motion);
@@ -97,7 +227,9 @@ WristLog ReadWristLog(const std::string& path, bool need_motion) {
 
 WristLog ParseWristLog(std::istream& in, const std::string& path, bool need_motion) {
   std::string line;
-  if (!std::getline(in, line)) throw InputError(path + ":1: empty file, expected a header row");
+  WristLog log;
+  log.header = ParseHeaderLines(in, path, &line);
+  const std::string column_row = path + ":" + std::to_string(log.header.column_row);
   const std::vector<std::string> header = SplitCsv(line);
   const std::map<std::string, int> index = IndexHeader(header);
 
@@ -105,18 +237,17 @@ WristLog ParseWristLog(std::istream& in, const std::string& path, bool need_moti
   for (const auto& name : WristLogStaticColumns()) {
     const auto it = index.find(name);
     if (it == index.end()) {
-      throw InputError(path + ":1: missing column '" + name + "' (every estimator needs t, fx, fy, fz, tx, ty, "
+      throw InputError(column_row + ": missing column '" + name + "' (every estimator needs t, fx, fy, fz, tx, ty, "
                        "tz, gx, gy, gz)");
     }
     static_cols.push_back(it->second);
   }
-  WristLog log;
   log.has_motion_columns = true;
   for (const auto& name : WristLogMotionColumns()) {
     const auto it = index.find(name);
     if (it == index.end()) {
       if (need_motion) {
-        throw InputError(path + ":1: missing column '" + name + "', which this estimator needs (it uses the "
+        throw InputError(column_row + ": missing column '" + name + "', which this estimator needs (it uses the "
                          "wrist's motion: ax, ay, az, wx, wy, wz, dwx, dwy, dwz)");
       }
       log.has_motion_columns = false;
@@ -129,7 +260,7 @@ WristLog ParseWristLog(std::istream& in, const std::string& path, bool need_moti
   double last_t = -std::numeric_limits<double>::infinity();
   long last_row = 0;
   std::vector<double> values(header.size());
-  for (long row = 2; std::getline(in, line); ++row) {
+  for (long row = log.header.column_row + 1; std::getline(in, line); ++row) {
     if (line.empty() || line == "\r") continue;
     const std::vector<std::string> cells = SplitCsv(line);
     if (cells.size() != header.size()) {

@@ -2,18 +2,21 @@
 // writes, or one recorded on a real robot), replaying it through any estimator, and writing the
 // estimates.
 //
-// A wrist log has a header and the columns t, fx, fy, fz, tx, ty, tz, gx, gy, gz and, for
-// estimators that use motion, ax, ay, az, wx, wy, wz, dwx, dwy, dwz (core/types.h, WristSample, for
-// units and frames). Column order is free and extra columns are ignored. A nan cell is a sensor
-// dropout: its row is skipped and counted.
+// A wrist log may open with `# key: value` lines (the sensor, and the known tool beyond it: mass,
+// CoM, inertia), then has a row of column names and the columns t, fx, fy, fz, tx, ty, tz, gx, gy,
+// gz and, for estimators that use motion, ax, ay, az, wx, wy, wz, dwx, dwy, dwz (core/types.h,
+// WristSample, for units and frames). Column order is free and extra columns are ignored. A nan
+// cell is a sensor dropout: its row is skipped and counted. docs/logs.md has the format.
 #pragma once
 
 #include <Eigen/Core>
 #include <istream>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/payload_estimator.h"
+#include "core/payload_math.h"
 #include "core/types.h"
 
 namespace counterpoise {
@@ -22,17 +25,36 @@ namespace counterpoise {
 const std::vector<std::string>& WristLogStaticColumns();
 const std::vector<std::string>& WristLogMotionColumns();
 
+/// What the `# key: value` lines before the column names say.
+struct WristLogHeader {
+  std::string sensor;                    ///< `# sensor:`; empty when not given
+  std::optional<RigidBodyInertia> tool;  ///< `# tool_mass:`, `# tool_com:`, `# tool_inertia:`
+  long column_row = 1;                   ///< the file line of the column names
+};
+
 struct WristLog {
+  WristLogHeader header;
   std::vector<WristSample> samples;  ///< rows without dropouts, in time order
-  std::vector<long> rows;            ///< the file row (1: the header) of each sample
+  std::vector<long> rows;            ///< the file line (1: the first) of each sample
   long dropouts = 0;                 ///< rows skipped for a nan cell in a needed column
   bool has_motion_columns = false;
 };
 
-/// Reads a wrist log. Throws InputError naming the file, the row and the column for: a missing
-/// file, a missing column (the motion ones only when `need_motion`), a row with another number of
-/// cells than the header, a cell that is neither a number nor nan, a time that does not increase.
-/// Without `need_motion`, a row's motion is used when its motion cells are all numbers.
+/// The `# key: value` lines a run writes before a wrist log's column names: the sensor and, when
+/// `tool` is not null, its mass properties (shortest text that reads back to the same doubles).
+std::string FormatWristLogHeader(const std::string& sensor, const RigidBodyInertia* tool);
+
+/// Reads the `# key: value` lines at the start of a wrist log. Throws InputError naming the file,
+/// the line and what was expected for: a line that is not `# key: value`, an unknown or repeated
+/// key, a value that is not the numbers its key takes, a tool given in part.
+WristLogHeader ParseWristLogHeader(std::istream& in, const std::string& path);
+WristLogHeader ReadWristLogHeader(const std::string& path);
+
+/// Reads a wrist log: its header lines as ParseWristLogHeader, then the columns. Throws InputError
+/// naming the file, the line and the column for: a missing file, a missing column (the motion ones
+/// only when `need_motion`), a row with another number of cells than the column names, a cell that
+/// is neither a number nor nan, a time that does not increase. Without `need_motion`, a row's motion
+/// is used when its motion cells are all numbers.
 WristLog ReadWristLog(const std::string& path, bool need_motion);
 
 /// The same from a stream (tests, fuzzing); `path` names it in messages.

@@ -39,6 +39,11 @@ class PayloadEstimator {
   /// True only for an oracle, which reads ground truth (and the run's manifest says so).
   virtual bool needs_ground_truth() const { return false; }
 
+  /// True when every sample must carry the wrist's motion (a, ω, α): a recorded log without the
+  /// motion columns is then refused, and a row with a nan motion cell is a dropout. An estimator
+  /// that uses motion only where a sample has it (WristSample::has_motion) says false.
+  virtual bool needs_motion() const { return true; }
+
   /// Extra trace columns, and their values for the current state.
   virtual std::vector<std::string> TraceColumns() const { return {}; }
   virtual void AppendTrace(const ComponentState& /*state*/, std::vector<double>* /*row*/) const {}

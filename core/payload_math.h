@@ -82,8 +82,9 @@ struct ToolConfig {
   template <class A>
   void Visit(A& a) {
     a("source", source,
-      Doc("the known part beyond the sensor: model (the plant's description of hand and basket), "
-          "config (mass, com, inertia_diagonal below) or none (a tare takes it out in the tare pose)")
+      Doc("the known part beyond the sensor: model (the plant's description of hand and basket; "
+          "offline, the wrist log's tool header), config (mass, com, inertia_diagonal below) or none "
+          "(a tare takes it out in the tare pose)")
           .OneOf({"model", "config", "none"}));
     a("mass", mass, Doc("tool mass, with source: config [kg]").Min(0));
     a("com", com, Doc("tool CoM in the sensor frame, with source: config [m]"));
@@ -97,7 +98,8 @@ struct ToolConfig {
 };
 
 /// The tool a ToolConfig names: from `plant` (its wrist_tool_* of the first wrist sensor) for
-/// source "model" — nothing when the plant does not say (an offline log) — or from the config.
+/// source "model" — nothing when the plant does not say, which `counterpoise estimate` refuses
+/// for a log (its plant is the log's tool header, docs/logs.md) — or from the config.
 RigidBodyInertia ResolveTool(const ToolConfig& config, const PlantInfo* plant);
 
 /// Running mean of the compensated wrench while a tare is under way; the bias it measured after.

@@ -24,7 +24,7 @@
 
 /// Version of the plugin ABI: bump on any change to the interfaces or the registry's structures.
 #ifndef COUNTERPOISE_PLUGIN_API_VERSION
-#define COUNTERPOISE_PLUGIN_API_VERSION 2
+#define COUNTERPOISE_PLUGIN_API_VERSION 3
 #endif
 
 namespace counterpoise {

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <ctime>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <spdlog/sinks/ringbuffer_sink.h>
 #include <spdlog/spdlog.h>
 
 #include "core/build_info.h"
+#include "core/estimator_log.h"
 #include "core/metrics.h"
 #include "core/plugin_loader.h"
 #include "core/result_folder.h"
@@ -196,9 +198,16 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     auto trace_csv = std::make_unique<CsvWriter>(folder.TemporaryPath("trace.csv"), columns);
     std::vector<std::unique_ptr<CsvWriter>> wrist_csv;
     if (config.log.wrist_samples) {
-      for (const auto& name : info.wrist_sensors) {
-        wrist_csv.push_back(std::make_unique<CsvWriter>(
-            folder.TemporaryPath(name + ".csv"), kWristColumns));
+      for (std::size_t w = 0; w < info.wrist_sensors.size(); ++w) {
+        // The known tool beyond the sensor goes with its log, so that an offline estimate can take
+        // it out as the live one does.
+        std::optional<RigidBodyInertia> tool;
+        if (w < info.wrist_tool_mass.size()) {
+          tool = RigidBodyInertia{info.wrist_tool_mass[w], info.wrist_tool_com[w], info.wrist_tool_inertia[w]};
+        }
+        const std::string& name = info.wrist_sensors[w];
+        wrist_csv.push_back(std::make_unique<CsvWriter>(folder.TemporaryPath(name + ".csv"), kWristColumns,
+                                                        FormatWristLogHeader(name, tool ? &*tool : nullptr)));
       }
     }
 

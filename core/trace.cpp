@@ -39,10 +39,12 @@ std::string FormatNumber(double value) {
   return std::string(buffer, result.ptr);
 }
 
-CsvWriter::CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& header)
+CsvWriter::CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& header,
+                     const std::string& preamble)
     : path_(path) {
   file_ = std::fopen(path.c_str(), "w");
   if (file_ == nullptr) throw RunError(path.string() + ": cannot be written: " + std::strerror(errno));
+  line_ = preamble;
   for (std::size_t i = 0; i < header.size(); ++i) {
     if (i) line_ += ',';
     line_ += header[i];

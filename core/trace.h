@@ -34,7 +34,9 @@ std::string FormatNumber(double value);
 /// Streams CSV rows to a file, numbers in FormatNumber's form.
 class CsvWriter {
  public:
-  CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& header);
+  /// `preamble` is written as it is before the header row (e.g. a wrist log's `# key: value` lines).
+  CsvWriter(const std::filesystem::path& path, const std::vector<std::string>& header,
+            const std::string& preamble = {});
   ~CsvWriter();
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;

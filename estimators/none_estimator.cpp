@@ -12,6 +12,8 @@ class NoneEstimator final : public PayloadEstimator {
   };
   explicit NoneEstimator(const Config&) {}
 
+  bool needs_motion() const override { return false; }
+
   std::unique_ptr<ComponentState> AllocateState() const override {
     return std::make_unique<ComponentState>();
   }

@@ -14,6 +14,7 @@ class OracleEstimator final : public PayloadEstimator {
   explicit OracleEstimator(const Config&) {}
 
   bool needs_ground_truth() const override { return true; }
+  bool needs_motion() const override { return false; }
 
   std::unique_ptr<ComponentState> AllocateState() const override {
     return std::make_unique<ComponentState>();

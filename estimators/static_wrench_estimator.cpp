@@ -58,6 +58,9 @@ class StaticWrenchEstimator final : public PayloadEstimator {
   StaticWrenchEstimator(const Config& config, const BuildContext& context)
       : config_(config), tool_(ResolveTool(config.tool, context.plant)) {}
 
+  // Eq. 6-7 need only the wrench and gravity; the motion, where a sample has it, improves them.
+  bool needs_motion() const override { return false; }
+
   struct State : ComponentState {
     std::vector<Eigen::Matrix<double, 9, 1>> ring;  // wrench (6) and total acceleration (3)
     Eigen::Matrix<double, 9, 1> sum = Eigen::Matrix<double, 9, 1>::Zero();

@@ -21,13 +21,6 @@
 namespace counterpoise::cli {
 namespace {
 
-// Estimators that read only the static columns (they use motion when a log has it). Every other
-// estimator, plugins included, needs the motion columns.
-bool NeedsMotion(const std::string& type) {
-  static const std::set<std::string> kStaticOnly = {"none", "static_wrench"};
-  return kStaticOnly.count(type) == 0;
-}
-
 bool HasKey(const ComponentEntry<PayloadEstimator>& entry, const std::string& key) {
   for (const auto& k : entry.list_keys()) {
     if (k.key == key) return true;
@@ -76,6 +69,47 @@ EstimatorChoice ReadEstimatorConfig(const std::string& type, const std::vector<s
     registry.Get(name).read_config(source, item.second, "estimator." + name);
   }
   return {&entry, entry.read_config(source, Lookup(root["estimator"], type), "estimator." + type)};
+}
+
+// The tool.source an estimator's config resolved to; empty for an estimator without the shared
+// tool section (core/payload_math.h, ToolConfig).
+std::string ToolSource(const EstimatorChoice& choice) {
+  if (!HasKey(*choice.entry, "tool.source")) return "";
+  const YAML::Node source = Lookup(Lookup(choice.entry->write_config(choice.config), "tool"), "source");
+  return source.IsDefined() && source.IsScalar() ? source.Scalar() : "";
+}
+
+// The plant a recorded log came from, as far as the log says: its wrist sensor (the header's, or
+// the file's name as a run writes it) and the known tool beyond it, for tool.source: model.
+PlantInfo PlantOfLog(const WristLogHeader& header, const std::string& log_path) {
+  PlantInfo plant;
+  plant.wrist_sensors.push_back(header.sensor.empty() ? std::filesystem::path(log_path).stem().string()
+                                                      : header.sensor);
+  if (header.tool) {
+    plant.wrist_tool_mass.push_back(header.tool->mass);
+    plant.wrist_tool_com.push_back(header.tool->com);
+    plant.wrist_tool_inertia.push_back(header.tool->inertia);
+  }
+  return plant;
+}
+
+// tool.source: model takes the tool from the plant, which offline is the log: a log that does not
+// record it would leave hand and basket in the estimate, silently.
+[[noreturn]] void RefuseUnknownTool(const std::string& type, const std::vector<std::string>& overrides, const std::string& log_path,
+                    const WristLog& log) {
+  const std::string key = type + ".tool.source";
+  std::string where = "the default";
+  for (const auto& text : overrides) {
+    if (ParseOverride(text).first == key) where = "--set " + text;
+  }
+  throw InputError(log_path + ": estimator." + key + " is 'model' (" + where +
+                   "), which takes the known tool beyond the sensor from the log, and this log records none "
+                   "(no '# tool_mass:', '# tool_com:', '# tool_inertia:' lines before its column names on line " +
+                   std::to_string(log.header.column_row) + "); expected --set " + key +
+                   "=none for a log of the held object alone, --set " + key + "=config with " + type +
+                   ".tool.mass, " + type + ".tool.com and " + type + ".tool.inertia_diagonal for a known tool, or --set " +
+                   key + "=none with --set " + type + ".tool.tare_duration=SECONDS to tare the tool out while "
+                   "the hand holds nothing");
 }
 
 std::unique_ptr<PayloadEstimator> BuildEstimator(const std::string& type, const std::vector<std::string>& overrides,
@@ -145,86 +179,108 @@ std::string FormatNumber(double v, int precision) {
 }
 
 // --- Scenarios -----------------------------------------------------------------------------------
-
-// The experiment text shared by every scenario: the default model, every joint holding its posture
-// (scripted motion on top), F/T noise σ_f = 0.1 N and σ_n = 0.005 N·m.
-std::string ScenarioYaml(double duration, double rate, const std::string& payloads, const std::string& sinusoids,
-                         double force_bias = 0.0, double torque_bias = 0.0) {
-  std::ostringstream s;
-  s << "seed: 11\n"
-    << "duration: " << duration << "\n"
-    << "control_rate: " << rate << "\n"
-    << "plant:\n  type: simbody_humanoid\n  simbody_humanoid:\n    model: mahru\n"
-    << "    payloads: " << payloads << "\n"
-    << "    noise:\n      ft_force: {white: 0.1, bias: " << force_bias << "}\n"
-    << "      ft_torque: {white: 0.005, bias: " << torque_bias << "}\n"
-    << "estimator:\n  type: none\n"
-    << "controller:\n  type: hold_posture\n  hold_posture:\n    sinusoids: " << sinusoids << "\n"
-    << "log:\n  every: 1\n";
-  return s.str();
-}
-
-struct Simulation {
-  std::string name;
-  std::string yaml;
-  std::map<std::string, std::string> estimator_keys;  // applied where an estimator has the key
-};
+// The scenarios come from a file (experiments/estimators/scenarios.yaml by default): the plant,
+// its model and the joints that move are the file's, not this command's.
 
 // One row of the table: a time window of a simulation, scored against the truth.
 struct Case {
   std::string name;
-  std::string simulation;
   double replay_from = 0.0;  // the estimator starts here, fresh
   double eval_from = 0.0, eval_to = 0.0;
   double change = -1.0;      // a load change (end of its transfer) to time convergence from
   bool full_com = false;     // the whole CoM, or only its part perpendicular to gravity
+
+  template <class A>
+  void Visit(A& a) {
+    a("name", name, Doc("the case's name, a row of the table").Required());
+    a("replay_from", replay_from, Doc("the estimator starts here, fresh [s]").Min(0));
+    a("eval_from", eval_from, Doc("start of the window scored [s]").Min(0));
+    a("eval_to", eval_to, Doc("end of the window scored [s]").Required());
+    a("change", change, Doc("end of a load change's transfer, to time convergence from; -1: none [s]").Min(-1));
+    a("full_com", full_com, Doc("score the whole CoM, not only its part perpendicular to gravity"));
+    a.Check(eval_to > eval_from, "eval_to", "a time after eval_from");
+    a.Check(eval_from >= replay_from, "eval_from", "a time at or after replay_from");
+  }
 };
 
-std::vector<Simulation> Simulations() {
-  auto object = [](double mass) {
-    std::ostringstream s;
-    s << "[{time: 0, name: object, mass: " << mass << ", action: load, position: [0.02, 0.01, 0], duration: 0}]";
-    return s.str();
+struct Simulation {
+  std::string name;
+  std::map<std::string, double> estimator_keys;  // applied where an estimator has the key
+  std::vector<Case> cases;
+  ExperimentConfig experiment;
+
+  template <class A>
+  void Visit(A& a) {
+    a("name", name, Doc("the simulation's name (its run folder under scenarios/)").Required());
+    a("estimator_keys", estimator_keys, Doc("estimator keys set where an estimator has them, e.g. tool.tare_duration"));
+    a("cases", cases, Doc("the windows of this simulation to score").Required());
+  }
+};
+
+// A map laid over another: maps merged key by key, anything else replaced. The nodes keep their
+// place in the file for messages.
+YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return over;
+  std::vector<std::pair<std::string, YAML::Node>> items;
+  auto find = [&](const std::string& key) -> YAML::Node* {
+    for (auto& item : items) {
+      if (item.first == key) return &item.second;
+    }
+    return nullptr;
   };
-  // Scripted motion runs at 250 Hz: every changed servo command restarts the integrator, which
-  // makes moving scenarios expensive at 1 kHz.
-  const std::string slow =
-      "[{joint: r_shoulder_pitch, amplitude: 0.15, frequency: 0.4, start: 0.5},"
-      " {joint: r_elbow, amplitude: 0.15, frequency: 0.3, start: 0.5}]";
-  const std::string shaking =
-      "[{joint: r_elbow, amplitude: 0.1, frequency: 1.5, start: 0.5},"
-      " {joint: r_wrist_pitch, amplitude: 0.08, frequency: 2.0, start: 0.5},"
-      " {joint: r_wrist_yaw, amplitude: 0.08, frequency: 1.0, start: 0.5}]";
-  const std::string step =
-      "[{time: 0.6005, name: object, mass: 2.0, action: load, position: [0.02, 0.01, 0], duration: 0},"
-      " {time: 1.4005, name: object, mass: 2.0, action: unload, duration: 0}]";
-  const std::string after_tare =
-      "[{time: 0.8005, name: object, mass: 2.0, action: load, position: [0.02, 0.01, 0], duration: 0}]";
-  return {
-      {"static_0.5kg", ScenarioYaml(3.0, 1000, object(0.5), "[]"), {}},
-      {"static_2kg", ScenarioYaml(3.0, 1000, object(2.0), "[]"), {}},
-      {"static_5kg", ScenarioYaml(3.0, 1000, object(5.0), "[]"), {}},
-      {"slow_motion", ScenarioYaml(2.5, 250, object(2.0), slow), {}},
-      {"fast_shaking", ScenarioYaml(2.5, 250, object(2.0), shaking), {}},
-      {"load_step", ScenarioYaml(2.0, 1000, step, "[]"), {}},
-      {"bias_tare", ScenarioYaml(3.0, 1000, after_tare, "[]", 0.5, 0.02), {{"tool.tare_duration", "0.4"}}},
-  };
+  for (const auto& item : base) items.emplace_back(item.first.Scalar(), item.second);
+  for (const auto& item : over) {
+    const std::string key = item.first.Scalar();
+    if (YAML::Node* existing = find(key)) {
+      *existing = Merge(*existing, item.second);
+    } else {
+      items.emplace_back(key, item.second);
+    }
+  }
+  YAML::Node merged(YAML::NodeType::Map);
+  for (const auto& [key, node] : items) merged.force_insert(key, node);
+  return merged;
 }
 
-std::vector<Case> Cases() {
-  return {
-      // The arm takes a while to stop swinging after the object is put in at t = 0; then each
-      // estimator starts fresh and must be within tolerance after 0.1 s of data.
-      {"static_0.5kg", "static_0.5kg", 2.5, 2.6, 3.0, -1, false},
-      {"static_2kg", "static_2kg", 2.5, 2.6, 3.0, -1, false},
-      {"static_5kg", "static_5kg", 2.5, 2.6, 3.0, -1, false},
-      {"slow_motion", "slow_motion", 0.5, 1.5, 2.5, -1, false},
-      {"fast_shaking", "fast_shaking", 0.4, 1.3, 2.5, -1, true},
-      // Loads off the tick grid: a switch exactly at a tick makes the integrator restart at it.
-      {"load_step", "load_step", 0.2, 0.8, 1.4, 0.6005, false},
-      {"unload", "load_step", 0.2, 1.6, 2.0, 1.4005, false},
-      {"bias_tare", "bias_tare", 0.2, 2.6, 3.0, -1, false},
-  };
+std::vector<Simulation> ReadScenarios(const std::string& path) {
+  const YAML::Node root = LoadYamlFile(path);
+  const ConfigSource source(path, std::filesystem::path(path).parent_path());
+  ConfigReader top(source, root, "");
+  top.Claim("experiment");
+  top.Claim("simulations");
+  top.Finish();
+  const YAML::Node base = Lookup(root, "experiment");
+  if (!base.IsMap()) top.Fail("experiment", base, "a map: the experiment every simulation shares", detail::DescribeNode(base));
+  const YAML::Node list = Lookup(root, "simulations");
+  if (!list.IsSequence() || list.size() == 0) {
+    top.Fail("simulations", list, "a list of simulations", detail::DescribeNode(list));
+  }
+  std::vector<Simulation> simulations;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string key = "simulations[" + std::to_string(i) + "]";
+    const YAML::Node node = list[i];
+    if (!node.IsMap()) top.Fail(key, node, "a map with name, experiment and cases", detail::DescribeNode(node));
+    Simulation sim;
+    ConfigReader reader(source, node, key);
+    sim.Visit(reader);
+    reader.Claim("experiment");
+    reader.Finish();
+    for (std::size_t c = 0; c < sim.cases.size(); ++c) {
+      if (!names.insert(sim.cases[c].name).second) {
+        reader.Fail(key + ".cases[" + std::to_string(c) + "].name", node["cases"][c]["name"], "a case name used once",
+                    "'" + sim.cases[c].name + "' again");
+      }
+    }
+    const YAML::Node own = Lookup(node, "experiment");
+    sim.experiment = ReadExperiment(own.IsDefined() ? Merge(base, own) : base, source);
+    simulations.push_back(std::move(sim));
+  }
+  return simulations;
+}
+
+std::string DefaultScenarioFile() {
+  return (std::filesystem::path(COUNTERPOISE_EXPERIMENTS_DIR) / "estimators" / "scenarios.yaml").string();
 }
 
 struct Score {
@@ -287,6 +343,7 @@ struct EvaluateOptions {
   std::vector<std::string> estimators;
   std::vector<std::string> overrides;
   std::vector<std::string> only;
+  std::string scenario_file = DefaultScenarioFile();
   std::string out_dir = "results/evaluate-estimators";
   bool force = false;
 };
@@ -294,11 +351,14 @@ struct EvaluateOptions {
 int EvaluateEstimators(const EvaluateOptions& o) {
   const auto& registry = GetRegistry<PayloadEstimator>();
   for (const auto& name : o.estimators) registry.Get(name);  // unknown names fail before any run
+  const std::vector<Simulation> simulations = ReadScenarios(o.scenario_file);
+  std::vector<Case> all_cases;
+  for (const auto& sim : simulations) all_cases.insert(all_cases.end(), sim.cases.begin(), sim.cases.end());
   std::set<std::string> wanted(o.only.begin(), o.only.end());
   for (const auto& name : wanted) {
     bool known = false;
-    for (const auto& c : Cases()) known |= c.name == name;
-    if (!known) throw InputError("--scenarios: no scenario named '" + name + "'");
+    for (const auto& c : all_cases) known |= c.name == name;
+    if (!known) throw InputError("--scenarios: no scenario named '" + name + "' in " + o.scenario_file);
   }
   // Every estimator's keys are checked before the first simulation, which takes seconds.
   for (const auto& name : o.estimators) ReadEstimatorConfig(name, o.overrides, {});
@@ -310,28 +370,33 @@ int EvaluateEstimators(const EvaluateOptions& o) {
     Score score;
   };
   std::vector<Row> rows;
-  for (const Simulation& sim : Simulations()) {
+  for (const Simulation& sim : simulations) {
     std::vector<Case> cases;
-    for (const auto& c : Cases()) {
-      if (c.simulation == sim.name && (wanted.empty() || wanted.count(c.name))) cases.push_back(c);
+    for (const auto& c : sim.cases) {
+      if (wanted.empty() || wanted.count(c.name)) cases.push_back(c);
     }
     if (cases.empty()) continue;
     std::cerr << "counterpoise: simulating scenario " << sim.name << "\n";
-    const ExperimentConfig config = ReadExperiment(YAML::Load(sim.yaml), ConfigSource("<scenario " + sim.name + ">"));
     RunOptions run;
     run.out_dir = out / "scenarios" / sim.name;
     run.force = true;
     run.command_line = "evaluate-estimators";
-    const RunSummary summary = RunExperiment(config, run);
+    const RunSummary summary = RunExperiment(sim.experiment, run);
     if (summary.exit_code() != 0 || summary.outcome != Outcome::kCompleted) {
       throw RunError("scenario " + sim.name + " did not complete: " + summary.message);
     }
-    const Components components = BuildComponents(config);
+    const Components components = BuildComponents(sim.experiment);
     const PlantInfo& info = components.plant->info();
+    if (info.wrist_sensors.empty()) {
+      throw InputError(o.scenario_file + ": simulation " + sim.name + ": expected a plant with a wrist sensor, found " +
+                       sim.experiment.plant.type + " with none");
+    }
     const WristLog log = ReadWristLog((run.out_dir / (info.wrist_sensors.front() + ".csv")).string(), false);
     const PayloadTruth truth = ReadPayloadTruth((run.out_dir / "trace.csv").string());
+    std::map<std::string, std::string> keys;
+    for (const auto& [key, value] : sim.estimator_keys) keys[key] = detail::FormatDouble(value);
     for (const auto& name : o.estimators) {
-      const auto estimator = BuildEstimator(name, o.overrides, sim.estimator_keys, &info);
+      const auto estimator = BuildEstimator(name, o.overrides, keys, &info);
       for (const Case& c : cases) {
         const ReplayResult replay = ReplayWristLog(*estimator, log.samples, &truth, c.replay_from);
         rows.push_back({c.name, name, ScoreCase(c, log.samples, replay, truth)});
@@ -341,7 +406,7 @@ int EvaluateEstimators(const EvaluateOptions& o) {
 
   // The table, scenario-major, and the same as CSV.
   std::vector<Row> ordered;
-  for (const auto& c : Cases()) {
+  for (const auto& c : all_cases) {
     for (const auto& name : o.estimators) {
       for (const auto& r : rows) {
         if (r.scenario == c.name && r.estimator == name) ordered.push_back(r);
@@ -389,17 +454,29 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
   estimate->add_option("--set", e->overrides, "estimator key: --set ceres_inertial.window=100")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   estimate->add_option("--log", e->log,
-                       "IN.csv: t, fx, fy, fz, tx, ty, tz, gx, gy, gz [, ax, ay, az, wx, wy, wz, dwx, dwy, dwz]")
+                       "IN.csv: [# tool header lines], t, fx, fy, fz, tx, ty, tz, gx, gy, gz [, ax, ay, az, wx, wy, wz, "
+                       "dwx, dwy, dwz] (docs/logs.md)")
       ->required();
   estimate->add_option("--out", e->out, "OUT.csv: t, mass, com_x, com_y, com_z, valid")->required();
   estimate->add_flag("--force", e->force, "replace an existing OUT.csv");
   commands->push_back({estimate, [e] {
-    const auto estimator = BuildEstimator(e->estimator, e->overrides, {}, nullptr);
+    const EstimatorChoice choice = ReadEstimatorConfig(e->estimator, e->overrides, {});
     CheckEstimateOutput(e->out, e->log, e->force);
+    const PlantInfo plant = PlantOfLog(ReadWristLogHeader(e->log), e->log);
+    BuildContext context;
+    context.plant = &plant;
+    const auto estimator = CreateComponent(*choice.entry, choice.config, context);
     if (estimator->needs_ground_truth()) {
       throw InputError("--estimator " + e->estimator + ": it reads ground truth, which a recorded log does not have");
     }
-    const WristLog log = ReadWristLog(e->log, NeedsMotion(e->estimator));
+    const WristLog log = ReadWristLog(e->log, estimator->needs_motion());
+    if (ToolSource(choice) == "model") {
+      if (!log.header.tool) RefuseUnknownTool(e->estimator, e->overrides, e->log, log);
+      const RigidBodyInertia& tool = *log.header.tool;
+      std::cerr << "counterpoise: the tool beyond " << plant.wrist_sensors.front() << " as the log records it: "
+                << tool.mass << " kg at (" << tool.com.x() << ", " << tool.com.y() << ", " << tool.com.z()
+                << ") m, taken out\n";
+    }
     const ReplayResult replay = ReplayWristLog(*estimator, log.samples, nullptr);
     WriteEstimates(e->out, replay.estimates);
     std::cerr << "counterpoise: " << log.samples.size() << " samples estimated, " << log.dropouts
@@ -414,7 +491,9 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
   evaluate->add_option("estimators", o->estimators, "estimator types")->required();
   evaluate->add_option("--set", o->overrides, "estimator key: --set ceres_inertial.window=100")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
-  evaluate->add_option("--scenarios", o->only, "only these scenarios")->delimiter(',');
+  evaluate->add_option("--scenarios", o->only, "only these scenarios (cases of the scenario file)")->delimiter(',');
+  evaluate->add_option("--scenario-file", o->scenario_file,
+                       "the simulations and cases to run (default: the shipped experiments/estimators/scenarios.yaml)");
   evaluate->add_option("--out", o->out_dir, "folder for the scenario runs and estimators.csv");
   evaluate->add_flag("--force", o->force, "replace the scenario runs and estimators.csv of an earlier --out");
   commands->push_back({evaluate, [o] { return EvaluateEstimators(*o); }});

@@ -1,7 +1,10 @@
 // `counterpoise model`: a model loaded into the controller's robot model, printed as JSON — how a
 // user checks that a URDF loaded as intended, and how the model is compared with other libraries.
+// A .urdf is read alone: mass, CoM and CoM Jacobian need no description file (no feet, no
+// sensors), with the floating base at the URDF's root link, at the origin.
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -9,6 +12,7 @@
 #include "core/config.h"
 #include "core/kinematics.h"
 #include "core/model_description.h"
+#include "core/robot_description.h"
 
 namespace counterpoise::cli {
 
@@ -19,14 +23,16 @@ void AddModelCommands(CLI::App& app, std::vector<Command>* commands) {
     bool json = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* model = app.add_subcommand("model", "load a model (built-in name or URDF) and print its mass, CoM and CoM Jacobian");
-  model->add_option("model", o->model, "built-in model name (mahru, jvrc1) or a .urdf / .yaml path")->required();
+  CLI::App* model = app.add_subcommand("model", "load a model (built-in name, description or URDF) and print its mass, CoM and CoM Jacobian");
+  model->add_option("model", o->model,
+                    "built-in model name (mahru, jvrc1), a .yaml description or any .urdf (read alone, no description needed)")
+      ->required();
   model->add_option("--q", o->angles, "a joint angle, NAME=ANGLE [rad]; joints not named are at 0")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   model->add_flag("--json", o->json, "print one JSON object (the only output format)");
   commands->push_back({model, [o] {
-    const RobotModel robot_model = LoadRobotModel(o->model);
-    const RobotDescription& robot = robot_model.robot;
+    const bool urdf = std::filesystem::path(o->model).extension() == ".urdf";
+    const RobotDescription robot = urdf ? LoadUrdf(o->model) : LoadRobotModel(o->model).robot;
     const KinematicModel km(robot);
     Eigen::VectorXd q = Eigen::VectorXd::Zero(km.num_joints());
     for (const auto& text : o->angles) {

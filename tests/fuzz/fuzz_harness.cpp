@@ -127,12 +127,19 @@ void FuzzCsvLog(const std::uint8_t* data, std::size_t size) {
     }
     if (accepted) {
       Require(log.samples.size() == log.rows.size(), "one file row per sample");
+      Require(log.header.column_row >= 1, "the column names on no line");
+      if (log.header.tool) {
+        const RigidBodyInertia& tool = *log.header.tool;
+        Require(std::isfinite(tool.mass) && tool.mass >= 0, "a tool mass that is no mass");
+        Require(tool.com.allFinite() && tool.inertia.allFinite(), "a non-finite tool CoM or inertia");
+        Require(tool.inertia.isApprox(tool.inertia.transpose(), 0.0), "an asymmetric tool inertia");
+      }
       Require(!need_motion || log.has_motion_columns, "accepted a log without motion columns");
       for (std::size_t i = 0; i < log.samples.size(); ++i) {
         const WristSample& s = log.samples[i];
         Require(std::isfinite(s.t), "a sample at a non-finite time");
         Require(i == 0 || (s.t > log.samples[i - 1].t && log.rows[i] > log.rows[i - 1]), "samples out of order");
-        Require(log.rows[i] >= 2, "a sample from the header row");
+        Require(log.rows[i] > log.header.column_row, "a sample from the header or the column names");
         Require(s.wrench.force.allFinite() && s.wrench.torque.allFinite() && s.gravity.allFinite(),
                 "a sample with a non-finite wrench or gravity");
         Require(!need_motion || s.has_motion, "a sample without motion although the estimator needs it");

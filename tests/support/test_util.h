@@ -66,11 +66,13 @@ struct CsvTable {
   }
 };
 
+/// A CSV file read back; `#` lines before the header (a wrist log's tool header) are skipped.
 inline CsvTable ReadCsv(const std::filesystem::path& path) {
   CsvTable table;
   std::ifstream in(path);
   std::string line;
-  std::getline(in, line);
+  while (std::getline(in, line) && !line.empty() && line[0] == '#') {
+  }
   std::stringstream hs(line);
   for (std::string cell; std::getline(hs, cell, ',');) table.header.push_back(cell);
   while (std::getline(in, line)) {

@@ -2,6 +2,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+
 #include "test_util.h"
 
 namespace counterpoise {
@@ -115,6 +121,83 @@ TEST(Cli, RunWritesTheResultFolderAndIsReproducible) {
   EXPECT_THAT(again.output, HasSubstr("pass --force"));
   const auto forced = Cli("run " + (dir / "exp.yaml").string() + " --out " + (dir / "a").string() + " --force");
   EXPECT_EQ(forced.exit_code, 0) << forced.output;
+}
+
+// --- counterpoise model URDF ------------------------------------------------------------------------
+
+const std::string kJvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
+
+nlohmann::json ModelJson(const std::string& args) {
+  const auto result = Cli("model " + args + " --json");
+  EXPECT_EQ(result.exit_code, 0) << result.output;
+  const auto brace = result.output.find('{');
+  if (result.exit_code != 0 || brace == std::string::npos) return nlohmann::json::object();
+  return nlohmann::json::parse(result.output.substr(brace));
+}
+
+void ExpectSameModel(const nlohmann::json& a, const nlohmann::json& b) {
+  EXPECT_EQ(a["joints"], b["joints"]);
+  EXPECT_NEAR(a["total_mass"].get<double>(), b["total_mass"].get<double>(), 1e-12);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(a["com"][r].get<double>(), b["com"][r].get<double>(), 1e-12) << "com[" << r << "]";
+    const auto& ja = a["com_jacobian"][r];
+    const auto& jb = b["com_jacobian"][r];
+    ASSERT_EQ(ja.size(), jb.size());
+    for (std::size_t j = 0; j < ja.size(); ++j) {
+      EXPECT_NEAR(ja[j].get<double>(), jb[j].get<double>(), 1e-12) << "com_jacobian[" << r << "][" << j << "]";
+    }
+  }
+}
+
+// A URDF is read alone: the repo's Mahru URDF, and a copy of it that has no description beside it
+// and none built in under its name, answer as the named model does.
+TEST(ModelCommand, AUrdfAloneAnswersAsTheNamedModel) {
+  const std::string q = " --q r_elbow=-0.5 --q l_knee=0.6 --q r_shoulder_pitch=0.3";
+  const nlohmann::json named = ModelJson("mahru" + q);
+  ASSERT_TRUE(named.contains("com_jacobian"));
+  ExpectSameModel(ModelJson(testing::SourcePath("plants/models/mahru.urdf") + q), named);
+  const auto dir = testing::FreshDir("model");
+  std::filesystem::copy_file(testing::SourcePath("plants/models/mahru.urdf"), dir / "bare_robot.urdf");
+  ExpectSameModel(ModelJson((dir / "bare_robot.urdf").string() + q), named);
+}
+
+// JVRC-1, read where it is: the mass is the URDF's links' masses summed, and the CoM Jacobian is
+// the derivative of the CoM the command itself reports (central differences).
+TEST(ModelCommand, AnyUrdfGivesMassComAndComJacobian) {
+  if (!std::filesystem::exists(kJvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << kJvrc1;
+  // A bent posture, each angle inside its joint's limits with room for the differences below.
+  const std::map<std::string, double> posture = {
+      {"R_HIP_P", -0.3}, {"WAIST_Y", 0.2}, {"L_SHOULDER_P", 0.4}, {"R_ELBOW_P", -0.5}, {"R_KNEE", 0.6}};
+  auto args = [&](const std::string& moved, double delta) {
+    std::ostringstream s;
+    s.precision(17);
+    s << kJvrc1;
+    for (const auto& [joint, angle] : posture) s << " --q " << joint << "=" << angle + (joint == moved ? delta : 0.0);
+    return s.str();
+  };
+  const nlohmann::json model = ModelJson(args("", 0.0));
+  ASSERT_TRUE(model.contains("com_jacobian"));
+  const std::string urdf = testing::ReadText(kJvrc1);
+  const std::regex mass_element(R"re(<mass\s+value\s*=\s*"([^"]+)")re");
+  double sum = 0;
+  for (auto it = std::sregex_iterator(urdf.begin(), urdf.end(), mass_element); it != std::sregex_iterator(); ++it) {
+    sum += std::stod((*it)[1].str());
+  }
+  EXPECT_NEAR(model["total_mass"].get<double>(), sum, 1e-9 * sum);
+  const std::vector<std::string> joints = model["joints"].get<std::vector<std::string>>();
+  // Truncation h²/6·|d³CoM/dq³| and rounding eps·|CoM|/h are both below 1e-10 m/rad at h = 1e-5.
+  const double h = 1e-5;
+  for (const auto& [joint, angle] : posture) {
+    const auto at = std::find(joints.begin(), joints.end(), joint);
+    ASSERT_NE(at, joints.end()) << joint;
+    const auto j = static_cast<std::size_t>(at - joints.begin());
+    const auto plus = ModelJson(args(joint, h));
+    const auto minus = ModelJson(args(joint, -h));
+    for (int r = 0; r < 3; ++r) {
+      const double fd = (plus["com"][r].get<double>() - minus["com"][r].get<double>()) / (2 * h);
+      EXPECT_NEAR(model["com_jacobian"][r][j].get<double>(), fd, 1e-9) << joint << " at " << angle << ", row " << r;
+    }
+  }
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
-// Wrist logs: the reader's checks (each bad input names the row and the column), dropouts, free
-// column order, and `counterpoise estimate` end to end on a synthetic log.
+// Wrist logs: the reader's checks (each bad input names the row and the column), the tool header,
+// dropouts, free column order, and `counterpoise estimate` end to end on a synthetic log and on the
+// Fig. 6 run's own log.
 #include "core/estimator_log.h"
 
 #include <gmock/gmock.h>
+#include <algorithm>
+#include <sstream>
 #include <gtest/gtest.h>
 
 #include "core/errors.h"
@@ -24,14 +27,39 @@ std::string ThrownBy(const std::string& path, bool need_motion) {
   return "(nothing thrown)";
 }
 
+std::string HeaderThrownBy(const std::string& text) {
+  std::istringstream in(text);
+  try {
+    ParseWristLog(in, "in.csv", false);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(nothing thrown)";
+}
+
+// A hand and basket beyond the sensor, as a run's header records them.
+RigidBodyInertia Tool() {
+  RigidBodyInertia tool;
+  tool.mass = 1.0;
+  tool.com = Eigen::Vector3d(0.001, -0.002, -0.06);
+  tool.inertia << 0.002, 0.0001, -0.0002, 0.0001, 0.003, 0.00005, -0.0002, 0.00005, 0.0015;
+  return tool;
+}
+
 // A 1.5 kg object 2 cm off the axis below a static, tilted sensor, with extra columns and the
-// columns in another order than the runner writes them.
-std::string SyntheticLog(int rows, double mass, bool motion) {
+// columns in another order than the runner writes them; with `tool`, the tool's weight is in the
+// wrench too.
+std::string SyntheticLog(int rows, double mass, bool motion, const RigidBodyInertia* tool = nullptr) {
   RigidBodyInertia body;
   body.mass = mass;
   body.com = Eigen::Vector3d(0.02, -0.01, -0.15);
   const Eigen::Vector3d g = Eigen::Vector3d(0.5, -0.3, -9.79).normalized() * 9.81;
-  const Wrench w = CalcStaticBodyWrench(body, g);
+  Wrench w = CalcStaticBodyWrench(body, g);
+  if (tool != nullptr) {
+    const Wrench t = CalcStaticBodyWrench(*tool, g);
+    w.force += t.force;
+    w.torque += t.torque;
+  }
   std::string text = "gz,gy,gx,t,note,tz,ty,tx,fz,fy,fx";
   if (motion) text += ",ax,ay,az,wx,wy,wz,dwx,dwy,dwz";
   text += "\n";
@@ -79,6 +107,59 @@ TEST(EstimatorLog, RefusesBadInputNamingRowAndColumn) {
   EXPECT_THAT(ThrownBy((dir / "absent.csv").string(), false), HasSubstr("absent.csv: no such file"));
 }
 
+TEST(EstimatorLog, ReadsBackTheToolHeaderARunWrites) {
+  const RigidBodyInertia tool = Tool();
+  const std::string header = FormatWristLogHeader("wrist_right", &tool);
+  EXPECT_EQ(std::count(header.begin(), header.end(), '\n'), 4) << header;
+  std::istringstream in(header + SyntheticLog(3, 1.5, false));
+  const WristLog log = ParseWristLog(in, "in.csv", false);
+  EXPECT_EQ(log.header.sensor, "wrist_right");
+  ASSERT_TRUE(log.header.tool.has_value());
+  // Shortest round-trip text: the very doubles come back.
+  EXPECT_EQ(log.header.tool->mass, tool.mass);
+  EXPECT_EQ(log.header.tool->com, tool.com);
+  EXPECT_EQ(log.header.tool->inertia, tool.inertia);
+  EXPECT_EQ(log.header.column_row, 5);
+  ASSERT_EQ(log.rows.size(), 3u);
+  EXPECT_EQ(log.rows[0], 6) << "rows are file lines, the header lines counted";
+
+  // A log without a tool, and one without any header (an older run's, or a real robot's).
+  std::istringstream sensor_only(FormatWristLogHeader("wrist_left", nullptr) + SyntheticLog(2, 1.5, false));
+  const WristLog bare = ParseWristLog(sensor_only, "in.csv", false);
+  EXPECT_EQ(bare.header.sensor, "wrist_left");
+  EXPECT_FALSE(bare.header.tool.has_value());
+  std::istringstream old(SyntheticLog(2, 1.5, false));
+  const WristLog old_log = ParseWristLog(old, "in.csv", false);
+  EXPECT_TRUE(old_log.header.sensor.empty());
+  EXPECT_FALSE(old_log.header.tool.has_value());
+  EXPECT_EQ(old_log.rows[0], 2);
+}
+
+TEST(EstimatorLog, RefusesAMalformedHeaderNamingTheLine) {
+  const std::string columns = "t,fx,fy,fz,tx,ty,tz,gx,gy,gz\n0,1,2,3,4,5,6,7,8,9\n";
+  EXPECT_THAT(HeaderThrownBy("# sensor: wrist_right\n# tool mass 1.0\n" + columns),
+              HasSubstr("in.csv:2: expected a header line '# key: value' (keys: sensor, tool_mass, tool_com, "
+                        "tool_inertia), found '# tool mass 1.0'"));
+  EXPECT_THAT(HeaderThrownBy("# tool_mass: 1\n# tool_com: 0.1, 0.2\n# tool_inertia: 0,0,0,0,0,0\n" + columns),
+              HasSubstr("in.csv:2: tool_com: expected 3 finite numbers, comma-separated (x, y, z in the sensor "
+                        "frame [m]), found '0.1, 0.2'"));
+  EXPECT_THAT(HeaderThrownBy("# tool_mass: heavy\n" + columns),
+              HasSubstr("in.csv:1: tool_mass: expected 1 finite number, comma-separated (kg), found 'heavy'"));
+  EXPECT_THAT(HeaderThrownBy("# tool_mass: -1\n" + columns), HasSubstr("in.csv:1: tool_mass: expected a mass >= 0"));
+  EXPECT_THAT(HeaderThrownBy("# tool_inertia: 1,2,3,4,5,nan\n" + columns), HasSubstr("in.csv:1: tool_inertia: expected 6"));
+  EXPECT_THAT(HeaderThrownBy("# sensor: a\n# robot: mahru\n" + columns),
+              HasSubstr("in.csv:2: expected a header key among sensor, tool_mass, tool_com, tool_inertia, found 'robot'"));
+  EXPECT_THAT(HeaderThrownBy("# sensor: a\n# sensor: b\n" + columns),
+              HasSubstr("in.csv:2: sensor: expected each header key once, found it again (first on line 1)"));
+  EXPECT_THAT(HeaderThrownBy("# sensor: a\n# tool_com: 0,0,0\n# tool_mass: 1\n" + columns),
+              HasSubstr("in.csv:2: the tool is given in part (tool_mass, tool_com without tool_inertia); expected "
+                        "tool_mass, tool_com and tool_inertia together, or none"));
+  EXPECT_THAT(HeaderThrownBy("# sensor: a\n"),
+              HasSubstr("in.csv:2: expected the column names after the '#' header lines, found the end of the file"));
+  // The column names' line is the one after the header: a missing column is named there.
+  EXPECT_THAT(HeaderThrownBy("# sensor: a\nt,fx\n"), HasSubstr("in.csv:2: missing column 'fy'"));
+}
+
 TEST(EstimatorLog, SkipsAndCountsDropouts) {
   const auto dir = testing::FreshDir("log");
   testing::WriteText(dir / "in.csv",
@@ -110,6 +191,83 @@ TEST(EstimateCommand, EstimatesARecordedLogAndWritesTheEstimates) {
     ASSERT_EQ(out.rows.size(), 300u);
     EXPECT_NEAR(out.Last("mass"), 1.5, 1e-6) << estimator;
     EXPECT_EQ(out.Last("valid"), 1.0) << estimator;
+  }
+}
+
+TEST(EstimateCommand, TakesTheToolOutAsTheLogRecordsIt) {
+  const auto dir = testing::FreshDir("estimate");
+  const RigidBodyInertia tool = Tool();
+  testing::WriteText(dir / "in.csv", FormatWristLogHeader("wrist_right", &tool) + SyntheticLog(300, 1.5, true, &tool));
+  for (const char* estimator : {"static_wrench", "ceres_inertial"}) {
+    const auto result = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " estimate --estimator " + estimator +
+                                            " --log " + (dir / "in.csv").string() + " --out " +
+                                            (dir / "out.csv").string() + " --force");
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    EXPECT_THAT(result.output, HasSubstr("the tool beyond wrist_right as the log records it: 1 kg"));
+    const auto out = testing::ReadCsv(dir / "out.csv");
+    EXPECT_NEAR(out.Last("mass"), 1.5, 1e-6) << estimator << ": the 1 kg tool left in, or taken out twice";
+  }
+}
+
+TEST(EstimateCommand, RefusesALogWithoutToolWhenTheToolComesFromTheModel) {
+  const auto dir = testing::FreshDir("estimate");
+  testing::WriteText(dir / "in.csv", FormatWristLogHeader("wrist_right", nullptr) + SyntheticLog(10, 1.5, false));
+  const std::string cli = std::string(COUNTERPOISE_CLI) + " estimate --estimator static_wrench --log " +
+                          (dir / "in.csv").string() + " --out " + (dir / "out.csv").string();
+  for (const std::string& set : {std::string(), std::string(" --set static_wrench.tool.source=model")}) {
+    const auto r = testing::RunCommand(cli + set);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_THAT(r.output, ContainsRegex("in\\.csv: estimator\\.static_wrench\\.tool\\.source is 'model' \\(" +
+                                        std::string(set.empty() ? "the default" : "--set static_wrench\\.tool\\.source=model") +
+                                        "\\)"));
+    EXPECT_THAT(r.output, HasSubstr("this log records none"));
+    EXPECT_THAT(r.output, HasSubstr("on line 2"));
+    EXPECT_THAT(r.output, HasSubstr("--set static_wrench.tool.source=none for a log of the held object alone"));
+    EXPECT_THAT(r.output, HasSubstr("--set static_wrench.tool.source=config with static_wrench.tool.mass"));
+    EXPECT_THAT(r.output, HasSubstr("--set static_wrench.tool.tare_duration=SECONDS"));
+    EXPECT_FALSE(std::filesystem::exists(dir / "out.csv"));
+  }
+  // Each alternative is taken.
+  for (const char* set : {" --set static_wrench.tool.source=none",
+                          " --set static_wrench.tool.source=config --set static_wrench.tool.mass=0"}) {
+    const auto r = testing::RunCommand(cli + set + " --force");
+    EXPECT_EQ(r.exit_code, 0) << set << ": " << r.output;
+  }
+}
+
+// The acceptance of offline estimation: the Fig. 6 run's own wrist log, estimated with the
+// defaults, reads the 3.5 kg it held (three 0.5 kg objects and a 2 kg one) — hand and basket out.
+TEST(EstimateCommand, TheFig6RunsOwnLogReadsTheFullLoad) {
+  const auto dir = testing::FreshDir("fig6");
+  // The run is cut after the last load's hold (the unloads from 20 s add nothing here).
+  const auto run = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " run " +
+                                       testing::SourcePath("experiments/paper/fig6_control_augmentation.yaml") +
+                                       " --set duration=20 --out " + (dir / "run").string());
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto trace = testing::ReadCsv(dir / "run/trace.csv");
+  // The full-load hold: from the end of the last load's transfer to the end of the run.
+  double hold_from = NAN, full = 0;
+  for (std::size_t r = 0; r < trace.rows.size(); ++r) full = std::max(full, trace.At(r, "true_payload_mass"));
+  ASSERT_NEAR(full, 3.5, 1e-12);
+  for (std::size_t r = 0; r < trace.rows.size() && std::isnan(hold_from); ++r) {
+    if (trace.At(r, "true_payload_mass") == full) hold_from = trace.At(r, "t");
+  }
+  for (const char* estimator : {"static_wrench", "ceres_inertial"}) {
+    const std::string out = (dir / (std::string(estimator) + ".csv")).string();
+    const auto result = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " estimate --estimator " + estimator +
+                                            " --log " + (dir / "run/wrist_right.csv").string() + " --out " + out);
+    ASSERT_EQ(result.exit_code, 0) << result.output;
+    const auto est = testing::ReadCsv(out);
+    const double mean = est.Mean("mass", hold_from + 1.0, 20.0);
+    EXPECT_NEAR(mean, 3.5, 0.01 * 3.5) << estimator << ": mean over the hold " << mean << " kg, "
+                                       << 100.0 * (mean - 3.5) / 3.5 << " % from 3.5 kg";
+    double worst = 0;
+    for (std::size_t r = 0; r < est.rows.size(); ++r) {
+      const double t = est.At(r, "t");
+      if (t >= hold_from + 1.0) worst = std::max(worst, std::abs(est.At(r, "mass") - 3.5));
+    }
+    EXPECT_LE(worst, 0.01 * 3.5) << estimator << ": " << worst << " kg (" << 100.0 * worst / 3.5
+                                 << " %) off 3.5 kg at worst during the hold";
   }
 }
 
