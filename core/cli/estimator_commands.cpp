@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <list>
 #include <map>
 #include <set>
 #include <sstream>
@@ -218,23 +219,20 @@ struct Simulation {
 };
 
 // A map laid over another: maps merged key by key, anything else replaced. The nodes keep their
-// place in the file for messages.
+// place in the file for messages. Neither input changes: assigning to a yaml-cpp node that refers
+// to another node would rewrite that one, so nodes are only ever constructed here.
 YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
   if (!base.IsMap() || !over.IsMap()) return over;
-  std::vector<std::pair<std::string, YAML::Node>> items;
-  auto find = [&](const std::string& key) -> YAML::Node* {
-    for (auto& item : items) {
-      if (item.first == key) return &item.second;
-    }
-    return nullptr;
-  };
+  std::list<std::pair<std::string, YAML::Node>> items;
   for (const auto& item : base) items.emplace_back(item.first.Scalar(), item.second);
   for (const auto& item : over) {
     const std::string key = item.first.Scalar();
-    if (YAML::Node* existing = find(key)) {
-      *existing = Merge(*existing, item.second);
-    } else {
+    auto at = std::find_if(items.begin(), items.end(), [&](const auto& i) { return i.first == key; });
+    if (at == items.end()) {
       items.emplace_back(key, item.second);
+    } else {
+      items.emplace(at, key, Merge(at->second, item.second));
+      items.erase(at);
     }
   }
   YAML::Node merged(YAML::NodeType::Map);

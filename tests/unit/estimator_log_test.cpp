@@ -245,7 +245,8 @@ TEST(EstimateCommand, TheFig6RunsOwnLogReadsTheFullLoad) {
                                        " --set duration=20 --out " + (dir / "run").string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const auto trace = testing::ReadCsv(dir / "run/trace.csv");
-  // The full-load hold: from the end of the last load's transfer to the end of the run.
+  // The full-load hold: from the end of the last load's transfer (the trace's true mass reaching
+  // the full load) to the end of the run; every estimate in it is scored.
   double hold_from = NAN, full = 0;
   for (std::size_t r = 0; r < trace.rows.size(); ++r) full = std::max(full, trace.At(r, "true_payload_mass"));
   ASSERT_NEAR(full, 3.5, 1e-12);
@@ -258,16 +259,14 @@ TEST(EstimateCommand, TheFig6RunsOwnLogReadsTheFullLoad) {
                                             " --log " + (dir / "run/wrist_right.csv").string() + " --out " + out);
     ASSERT_EQ(result.exit_code, 0) << result.output;
     const auto est = testing::ReadCsv(out);
-    const double mean = est.Mean("mass", hold_from + 1.0, 20.0);
-    EXPECT_NEAR(mean, 3.5, 0.01 * 3.5) << estimator << ": mean over the hold " << mean << " kg, "
-                                       << 100.0 * (mean - 3.5) / 3.5 << " % from 3.5 kg";
-    double worst = 0;
+    double worst = 0, worst_t = NAN;
     for (std::size_t r = 0; r < est.rows.size(); ++r) {
-      const double t = est.At(r, "t");
-      if (t >= hold_from + 1.0) worst = std::max(worst, std::abs(est.At(r, "mass") - 3.5));
+      const double t = est.At(r, "t"), error = std::abs(est.At(r, "mass") - full);
+      if (t >= hold_from && error > worst) worst = error, worst_t = t;
     }
-    EXPECT_LE(worst, 0.01 * 3.5) << estimator << ": " << worst << " kg (" << 100.0 * worst / 3.5
-                                 << " %) off 3.5 kg at worst during the hold";
+    EXPECT_LE(worst, 0.01 * full) << estimator << ": " << est.At(est.rows.size() - 1, "mass") << " kg at the end; "
+                                  << worst << " kg (" << 100.0 * worst / full << " %) off " << full
+                                  << " kg at worst, at t = " << worst_t << " s";
   }
 }
 

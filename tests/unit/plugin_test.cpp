@@ -86,7 +86,8 @@ TEST(PluginLoader, NotACounterpoisePlugin) {
 
 TEST(PluginLoader, WrongApiVersionSaysBothVersions) {
   EXPECT_THAT(LoadError(Plugin("wrong_version_plugin")),
-              ContainsRegex(R"(wrong_version_plugin\.so refused: it was built against plugin API version 999, this Counterpoise has API version 2)"));
+              ContainsRegex(R"(wrong_version_plugin\.so refused: it was built against plugin API version 999, this Counterpoise has API version )" +
+                            std::to_string(kPluginApiVersion)));
   EXPECT_EQ(GetRegistry<PayloadEstimator>().Find("test_other_version"), nullptr);
 }
 
