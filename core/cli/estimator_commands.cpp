@@ -449,7 +449,7 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
   auto e = std::make_shared<EstimateOptions>();
   CLI::App* estimate = app.add_subcommand("estimate", "run a payload estimator on a recorded wrist log");
   estimate->add_option("--estimator", e->estimator, "estimator type (built-in or from a plugin)")->required();
-  estimate->add_option("--set", e->overrides, "estimator key: --set ceres_inertial.window=100")
+  estimate->add_option("--set", e->overrides, "a key of the estimator's section: --set TYPE.KEY=VALUE")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   estimate->add_option("--log", e->log,
                        "IN.csv: [# tool header lines], t, fx, fy, fz, tx, ty, tz, gx, gy, gz [, ax, ay, az, wx, wy, wz, "
@@ -487,7 +487,7 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
       "evaluate-estimators",
       "run estimators through the same simulated scenarios and print one table (also written as CSV)");
   evaluate->add_option("estimators", o->estimators, "estimator types")->required();
-  evaluate->add_option("--set", o->overrides, "estimator key: --set ceres_inertial.window=100")
+  evaluate->add_option("--set", o->overrides, "a key of the estimator's section: --set TYPE.KEY=VALUE")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
   evaluate->add_option("--scenarios", o->only, "only these scenarios (cases of the scenario file)")->delimiter(',');
   evaluate->add_option("--scenario-file", o->scenario_file,

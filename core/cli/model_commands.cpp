@@ -25,7 +25,7 @@ void AddModelCommands(CLI::App& app, std::vector<Command>* commands) {
   auto o = std::make_shared<Options>();
   CLI::App* model = app.add_subcommand("model", "load a model (built-in name, description or URDF) and print its mass, CoM and CoM Jacobian");
   model->add_option("model", o->model,
-                    "built-in model name (mahru, jvrc1), a .yaml description or any .urdf (read alone, no description needed)")
+                    "a built-in model name (a description in the models folder), a .yaml description or any .urdf (read alone, no description needed)")
       ->required();
   model->add_option("--q", o->angles, "a joint angle, NAME=ANGLE [rad]; joints not named are at 0")
       ->expected(1)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);

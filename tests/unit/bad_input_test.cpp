@@ -270,6 +270,32 @@ TEST(BadInput, EvaluateEstimatorsRefusesUnknownNamesAndKeysBeforeSimulating) {
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+TEST(BadInput, EvaluateEstimatorsReadsTheScenarioFileStrictly) {
+  const fs::path dir = testing::FreshDir("evaluate");
+  const std::string out = " --out " + (dir / "out").string();
+  const std::string base =
+      "experiment:\n"
+      "  plant: {type: pendulum}\n"
+      "  controller: {type: hold_posture}\n"
+      "simulations:\n"
+      "  - name: still\n";
+  auto evaluate = [&](const std::string& text) {
+    testing::WriteText(dir / "scenarios.yaml", text);
+    return Cli("evaluate-estimators static_wrench --scenario-file " + (dir / "scenarios.yaml").string() + out);
+  };
+  EXPECT_BAD_INPUT(Cli("evaluate-estimators static_wrench --scenario-file " + (dir / "none.yaml").string() + out),
+                   R"(none\.yaml: no such file)");
+  EXPECT_BAD_INPUT(evaluate(base + "    cases: [{name: a, eval_from: 1, eval_to: 0.5}]\n"),
+                   R"(scenarios\.yaml:6:[0-9]+: simulations\[0\]\.cases\[0\]\.eval_to: expected a time after eval_from)");
+  EXPECT_BAD_INPUT(evaluate(base + "    cases: [{name: a, eval_to: 1}, {name: a, eval_to: 2}]\n"),
+                   R"(simulations\[0\]\.cases\[1\]\.name: expected a case name used once, found 'a' again)");
+  EXPECT_BAD_INPUT(evaluate(base + "    cases: [{name: a, eval_to: 1}]\n    experiment: {duration: -1}\n"),
+                   R"(scenarios\.yaml:7:[0-9]+: duration: expected)");
+  EXPECT_BAD_INPUT(evaluate(base + "    cases: [{name: a, eval_to: 1}]\nsimulation: []\n"),
+                   R"(scenarios\.yaml:7:[0-9]+: .*simulation)");
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 TEST(BadInput, EvaluateEstimatorsNeverReplacesAFolderWithoutForce) {
   const fs::path dir = testing::FreshDir("evaluate");
   testing::WriteText(dir / "file", "mine");
