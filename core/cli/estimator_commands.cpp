@@ -96,8 +96,8 @@ PlantInfo PlantOfLog(const WristLogHeader& header, const std::string& log_path) 
 
 // tool.source: model takes the tool from the plant, which offline is the log: a log that does not
 // record it would leave hand and basket in the estimate, silently.
-[[noreturn]] void RefuseUnknownTool(const std::string& type, const std::vector<std::string>& overrides, const std::string& log_path,
-                    const WristLog& log) {
+[[noreturn]] void RefuseUnknownTool(const std::string& type, const std::vector<std::string>& overrides,
+                                    const std::string& log_path, const WristLog& log) {
   const std::string key = type + ".tool.source";
   std::string where = "the default";
   for (const auto& text : overrides) {
