@@ -31,6 +31,7 @@ class PayloadEstimator {
   /// What the estimator needs beyond the wrench and gravity (the host checks it before a run).
   virtual Needs needs() const { return {}; }
 
+
   /// Extra trace columns, and their values for the current state.
   virtual std::vector<std::string> TraceColumns() const { return {}; }
   virtual void AppendTrace(const ComponentState& /*state*/, std::vector<double>* /*row*/) const {}
