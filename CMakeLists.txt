@@ -13,7 +13,7 @@ endif()
 # Debian's Simbody is built without NDEBUG, and the layout of some of its inline classes
 # (StateImpl, Array_) depends on it: a translation unit that includes Simbody with NDEBUG defined
 # corrupts the heap in realizeTopology(). So no NDEBUG anywhere; Eigen's own run-time checks are
-# switched off separately. The project's checks never depend on NDEBUG (core/errors.h).
+# switched off separately. The project's checks never depend on NDEBUG (core/framework/errors.h).
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DEIGEN_NO_DEBUG" CACHE STRING "Release flags (no NDEBUG: see above)" FORCE)
 set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DEIGEN_NO_DEBUG" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
 

@@ -1,5 +1,5 @@
 # The SDK: `cmake --install` puts the library, the command line, the public headers (under
-# include/counterpoise, so that plugins `#include "core/registry.h"` as in the tree), the built-in
+# include/counterpoise, so that plugins `#include "core/framework/registry.h"` as in the tree), the built-in
 # models and a CMake package. A plugin then needs three files (docs/writing-an-estimator.md):
 #   find_package(counterpoise CONFIG REQUIRED)
 #   counterpoise_add_estimator(my_estimator my_estimator.cpp)
@@ -19,9 +19,10 @@ install(TARGETS counterpoise EXPORT counterpoiseTargets
 install(TARGETS counterpoise_cvode EXPORT counterpoiseTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS counterpoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-file(GLOB COUNTERPOISE_CORE_HEADERS ${CMAKE_SOURCE_DIR}/core/*.h)
-install(FILES ${COUNTERPOISE_CORE_HEADERS} ${CMAKE_BINARY_DIR}/generated/core/build_info.h
-  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core
+  FILES_MATCHING PATTERN "*.h" PATTERN cli EXCLUDE)
+install(FILES ${CMAKE_BINARY_DIR}/generated/core/framework/build_info.h
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core/framework)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/plants/models/
   DESTINATION ${CMAKE_INSTALL_DATADIR}/counterpoise/models)
 

@@ -15,9 +15,9 @@
 #include <type_traits>
 #include <utility>
 
-#include "core/kinematics.h"
-#include "core/model_description.h"
-#include "core/registry.h"
+#include "core/model/kinematics.h"
+#include "core/model/model_description.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

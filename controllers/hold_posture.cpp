@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

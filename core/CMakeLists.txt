@@ -1,26 +1,26 @@
-configure_file(build_info.h.in ${CMAKE_BINARY_DIR}/generated/core/build_info.h @ONLY)
+configure_file(framework/build_info.h.in ${CMAKE_BINARY_DIR}/generated/core/framework/build_info.h @ONLY)
 
 target_sources(counterpoise PRIVATE
-  config.cpp
-  experiment.cpp
-  kinematics.cpp
-  metrics.cpp
-  model_description.cpp
-  payload_math.cpp
-  wrist_kinematics.cpp
-  estimator_log.cpp
-  plugin_loader.cpp
-  random.cpp
-  registry.cpp
-  result_folder.cpp
-  robot_description.cpp
-  runner.cpp
-  sensor_faults.cpp
-  sensor_screen.cpp
-  sweep.cpp
-  sweep_runner.cpp
-  trace.cpp
-  zmp.cpp
+  framework/config.cpp
+  experiment/experiment.cpp
+  model/kinematics.cpp
+  experiment/metrics.cpp
+  model/model_description.cpp
+  model/payload_math.cpp
+  model/wrist_kinematics.cpp
+  experiment/estimator_log.cpp
+  framework/plugin_loader.cpp
+  framework/random.cpp
+  framework/registry.cpp
+  experiment/result_folder.cpp
+  model/robot_description.cpp
+  experiment/runner.cpp
+  sensing/sensor_faults.cpp
+  sensing/sensor_screen.cpp
+  sweep/sweep.cpp
+  sweep/sweep_runner.cpp
+  experiment/trace.cpp
+  model/zmp.cpp
 )
 target_compile_definitions(counterpoise PRIVATE COUNTERPOISE_MODEL_DIR="${CMAKE_SOURCE_DIR}/plants/models")
 # urdfdom's structure is read with the TinyXML it is built on (for document order and line numbers).
@@ -28,14 +28,14 @@ target_link_libraries(counterpoise PRIVATE tinyxml)
 
 # Headers a plugin builds against (installed by the SDK).
 set(COUNTERPOISE_PUBLIC_HEADERS
-  ${CMAKE_CURRENT_SOURCE_DIR}/balance_controller.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/config.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/errors.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/payload_estimator.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/plant.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/random.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/registry.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/types.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/balance_controller.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/config.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/errors.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/payload_estimator.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/plant.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/random.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/registry.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/framework/types.h
   PARENT_SCOPE)
 
 add_executable(counterpoise_cli

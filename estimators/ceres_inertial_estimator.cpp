@@ -1,5 +1,5 @@
 // `ceres_inertial`: a sliding-window least-squares fit, with Ceres, of the Newton–Euler model of
-// the held object's wrench on the sensor (core/payload_math.h, CalcNewtonEulerWrench):
+// the held object's wrench on the sensor (core/model/payload_math.h, CalcNewtonEulerWrench):
 //   f = m·(g − a − α×c − ω×(ω×c)),   n = c×f − I_c·α − ω×(I_c·ω)   (+ a constant bias),
 // after the known tool's own inertial wrench is taken out. Unknowns: m ≥ 0, c, optionally I_c and
 // the bias. A robust loss keeps contacts and spikes from dragging the fit; a weak prior pins what
@@ -27,8 +27,8 @@
 #include <cmath>
 #include <deque>
 
-#include "core/payload_math.h"
-#include "core/registry.h"
+#include "core/model/payload_math.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

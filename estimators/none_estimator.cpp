@@ -1,5 +1,5 @@
 // `none`: estimates nothing. The baseline of an ablation: the controller sees no payload.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

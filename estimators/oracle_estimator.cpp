@@ -1,6 +1,6 @@
 // `oracle`: reports the true payload (ground truth). An upper bound for ablations only; every
 // result folder that uses it lists it under `ground_truth_used_by` in its manifest.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

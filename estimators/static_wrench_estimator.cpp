@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "core/payload_math.h"
-#include "core/registry.h"
+#include "core/model/payload_math.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <optional>
 
-#include "core/registry.h"
-#include "core/sensor_noise.h"
+#include "core/framework/registry.h"
+#include "core/framework/sensor_noise.h"
 #include "plants/timed_force.h"
 
 namespace counterpoise {

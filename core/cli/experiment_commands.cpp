@@ -7,10 +7,10 @@
 #include <sstream>
 
 #include "core/cli/commands.h"
-#include "core/errors.h"
-#include "core/experiment.h"
-#include "core/registry.h"
-#include "core/runner.h"
+#include "core/framework/errors.h"
+#include "core/experiment/experiment.h"
+#include "core/framework/registry.h"
+#include "core/experiment/runner.h"
 
 namespace counterpoise::cli {
 namespace {

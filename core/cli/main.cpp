@@ -1,11 +1,11 @@
 // The `counterpoise` command line. Exit codes: 0 success, 2 bad input, 1 a run that failed.
 #include <iostream>
 
-#include "core/build_info.h"
+#include "core/framework/build_info.h"
 #include "core/cli/commands.h"
-#include "core/errors.h"
-#include "core/plugin_loader.h"
-#include "core/plugin_registration.h"
+#include "core/framework/errors.h"
+#include "core/framework/plugin_loader.h"
+#include "core/framework/plugin_registration.h"
 
 namespace counterpoise::cli {
 namespace {

@@ -6,9 +6,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/cli/commands.h"
-#include "core/config.h"
-#include "core/kinematics.h"
-#include "core/model_description.h"
+#include "core/framework/config.h"
+#include "core/model/kinematics.h"
+#include "core/model/model_description.h"
 
 namespace counterpoise::cli {
 

@@ -25,7 +25,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "core/cli/commands.h"
-#include "core/errors.h"
+#include "core/framework/errors.h"
 
 extern char** environ;
 

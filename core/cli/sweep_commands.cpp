@@ -13,11 +13,11 @@
 #include <sstream>
 
 #include "core/cli/commands.h"
-#include "core/errors.h"
-#include "core/experiment.h"
-#include "core/runner.h"
-#include "core/sweep.h"
-#include "core/sweep_runner.h"
+#include "core/framework/errors.h"
+#include "core/experiment/experiment.h"
+#include "core/experiment/runner.h"
+#include "core/sweep/sweep.h"
+#include "core/sweep/sweep_runner.h"
 
 namespace counterpoise::cli {
 namespace {

@@ -9,12 +9,12 @@
 #include <memory>
 #include <optional>
 
-#include "core/model_description.h"
-#include "core/registry.h"
-#include "core/sensor_faults.h"
-#include "core/sensor_noise.h"
-#include "core/wrist_kinematics.h"
-#include "core/zmp.h"
+#include "core/model/model_description.h"
+#include "core/framework/registry.h"
+#include "core/sensing/sensor_faults.h"
+#include "core/framework/sensor_noise.h"
+#include "core/model/wrist_kinematics.h"
+#include "core/model/zmp.h"
 #include "plants/humanoid/stiction_contact.h"
 #include "plants/humanoid/time_stepper.h"
 #include "plants/timed_force.h"
@@ -900,7 +900,7 @@ SensorSnapshot HumanoidSimulation::Sense() {
   // The payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
   // orientation and the measured joint angles (forward kinematics of the robot description).
   if (plant_.payload_sensor() >= 0) {
-    // The sensor frame's motion (a, ω, α) comes from the same measurements (core/wrist_kinematics.h).
+    // The sensor frame's motion (a, ω, α) comes from the same measurements (core/model/wrist_kinematics.h).
     if (!wrist_kinematics_) {
       const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
       WristKinematicsModel model;

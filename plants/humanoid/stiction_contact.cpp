@@ -6,7 +6,7 @@
 #include <sstream>
 #include <utility>
 
-#include "core/errors.h"
+#include "core/framework/errors.h"
 
 namespace counterpoise {
 namespace {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
+#include "core/framework/config.h"
 
 namespace counterpoise {
 

@@ -12,8 +12,8 @@
 #include <random>
 #include <sstream>
 
-#include "core/kinematics.h"
-#include "core/model_description.h"
+#include "core/model/kinematics.h"
+#include "core/model/model_description.h"
 
 namespace counterpoise {
 namespace {

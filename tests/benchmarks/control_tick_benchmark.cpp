@@ -16,7 +16,7 @@
 #include <string>
 
 #include "../support/allocation_counter.h"
-#include "core/runner.h"
+#include "core/experiment/runner.h"
 
 namespace counterpoise {
 namespace {

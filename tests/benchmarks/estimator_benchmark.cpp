@@ -5,8 +5,8 @@
 
 #include <random>
 
-#include "core/payload_math.h"
-#include "core/registry.h"
+#include "core/model/payload_math.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {

@@ -5,7 +5,7 @@
 #include <ctime>
 #include <filesystem>
 
-#include "core/runner.h"
+#include "core/experiment/runner.h"
 
 namespace counterpoise {
 namespace {

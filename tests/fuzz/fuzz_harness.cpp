@@ -7,12 +7,12 @@
 #include <string>
 #include <vector>
 
-#include "core/config.h"
-#include "core/errors.h"
-#include "core/estimator_log.h"
-#include "core/experiment.h"
-#include "core/kinematics.h"
-#include "core/robot_description.h"
+#include "core/framework/config.h"
+#include "core/framework/errors.h"
+#include "core/experiment/estimator_log.h"
+#include "core/experiment/experiment.h"
+#include "core/model/kinematics.h"
+#include "core/model/robot_description.h"
 
 namespace counterpoise::fuzz {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <thread>
 
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 // Broken on purpose: registers a name that the built-ins already use.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace {
 

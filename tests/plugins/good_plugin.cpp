@@ -1,5 +1,5 @@
 // A well-formed plugin: an estimator reporting a configured constant mass.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace {
 

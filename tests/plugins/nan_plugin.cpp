@@ -2,7 +2,7 @@
 // a plugin with a numerical bug would.
 #include <cmath>
 
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace {
 

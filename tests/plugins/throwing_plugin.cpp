@@ -1,5 +1,5 @@
 // Broken on purpose: its factory throws.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace {
 

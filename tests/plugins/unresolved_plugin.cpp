@@ -1,5 +1,5 @@
 // Broken on purpose: calls a function that no library defines.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 extern "C" double counterpoise_test_function_nobody_defines(double);
 

@@ -1,5 +1,5 @@
 // Broken on purpose: built against another plugin API version (set by the build).
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace {
 

@@ -22,7 +22,7 @@ file(MAKE_DIRECTORY ${WORK_DIR})
 set(prefix ${WORK_DIR}/prefix)
 
 run_checked(${CMAKE_COMMAND} --install ${BUILD_DIR} --prefix ${prefix})
-foreach(f bin/counterpoise include/counterpoise/core/registry.h include/counterpoise/core/payload_math.h)
+foreach(f bin/counterpoise include/counterpoise/core/framework/registry.h include/counterpoise/core/model/payload_math.h)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "the install has no ${f}")
   endif()

@@ -128,7 +128,7 @@ inline CommandResult RunCommand(const std::string& command) {
 }
 
 // The temporaries of `name` left in `dir`, whatever their naming: `name.tmp`, or hidden with a
-// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/result_folder.h).
+// host, a process id and a counter (`.name.HOST.PID.N.tmp`, core/experiment/result_folder.h).
 inline std::vector<std::string> TemporariesOf(const std::filesystem::path& dir, const std::string& name) {
   std::vector<std::string> found;
   std::error_code ec;

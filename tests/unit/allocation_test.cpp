@@ -11,10 +11,10 @@
 #include <vector>
 
 #include "allocation_counter.h"
-#include "core/kinematics.h"
-#include "core/model_description.h"
-#include "core/runner.h"
-#include "core/zmp.h"
+#include "core/model/kinematics.h"
+#include "core/model/model_description.h"
+#include "core/experiment/runner.h"
+#include "core/model/zmp.h"
 
 namespace counterpoise {
 namespace {

@@ -8,8 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "core/random.h"
-#include "core/runner.h"
+#include "core/framework/random.h"
+#include "core/experiment/runner.h"
 #include "test_util.h"
 
 namespace counterpoise {

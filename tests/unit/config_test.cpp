@@ -1,6 +1,6 @@
 // Strict config loading: every kind of bad input names FILE:LINE:COL, the key path, what was
 // expected and what was found.
-#include "core/config.h"
+#include "core/framework/config.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

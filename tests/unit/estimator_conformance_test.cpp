@@ -5,7 +5,7 @@
 
 #include <map>
 
-#include "core/registry.h"
+#include "core/framework/registry.h"
 #include "test_util.h"
 
 namespace counterpoise {

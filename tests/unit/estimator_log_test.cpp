@@ -1,12 +1,12 @@
 // Wrist logs: the reader's checks (each bad input names the row and the column), dropouts, free
 // column order, and `counterpoise estimate` end to end on a synthetic log.
-#include "core/estimator_log.h"
+#include "core/experiment/estimator_log.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "core/errors.h"
-#include "core/payload_math.h"
+#include "core/framework/errors.h"
+#include "core/model/payload_math.h"
 #include "test_util.h"
 
 namespace counterpoise {

@@ -1,13 +1,13 @@
-// The wrench relations of core/payload_math.h and the wrist kinematics of core/wrist_kinematics.h,
+// The wrench relations of core/model/payload_math.h and the wrist kinematics of core/model/wrist_kinematics.h,
 // each checked a second, independent way, with explicit tolerances and printed differences.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/model_description.h"
-#include "core/payload_math.h"
-#include "core/wrist_kinematics.h"
+#include "core/model/model_description.h"
+#include "core/model/payload_math.h"
+#include "core/model/wrist_kinematics.h"
 
 namespace counterpoise {
 namespace {

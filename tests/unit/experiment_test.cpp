@@ -1,5 +1,5 @@
 // Experiment files: component sections, overrides, and the resolved config.
-#include "core/experiment.h"
+#include "core/experiment/experiment.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "core/runner.h"
-#include "core/sensor_faults.h"
-#include "core/sensor_screen.h"
+#include "core/experiment/runner.h"
+#include "core/sensing/sensor_faults.h"
+#include "core/sensing/sensor_screen.h"
 #include "test_util.h"
 
 namespace counterpoise {

@@ -5,8 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/model_description.h"
-#include "core/runner.h"
+#include "core/model/model_description.h"
+#include "core/experiment/runner.h"
 #include "test_util.h"
 
 namespace counterpoise {

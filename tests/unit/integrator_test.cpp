@@ -7,7 +7,7 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "core/runner.h"
+#include "core/experiment/runner.h"
 #include "test_util.h"
 
 namespace counterpoise {

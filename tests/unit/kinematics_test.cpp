@@ -1,6 +1,6 @@
 // The controller's robot model checked two independent ways: finite differences, and the
 // Simbody plant's own quantities for the same configuration.
-#include "core/kinematics.h"
+#include "core/model/kinematics.h"
 
 #include <Simbody.h>
 #include <gtest/gtest.h>
@@ -8,8 +8,8 @@
 #include <random>
 #include <sstream>
 
-#include "core/model_description.h"
-#include "core/runner.h"
+#include "core/model/model_description.h"
+#include "core/experiment/runner.h"
 #include "test_util.h"
 
 namespace counterpoise {

@@ -1,7 +1,7 @@
 // Model descriptions: the built-in models load and have the figures docs/model.md states (mass,
 // height, the static CoM shift of a 3.5 kg payload), and every cross-check against the URDF fails
 // with the description file, the key path and the bad name.
-#include "core/model_description.h"
+#include "core/model/model_description.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include "core/errors.h"
+#include "core/framework/errors.h"
 #include "test_util.h"
 
 namespace counterpoise {

@@ -1,6 +1,6 @@
 // The plugin loader: a good plugin registers; every broken one is refused with the file and the
 // reason, leaves nothing behind, and never crashes the process.
-#include "core/plugin_loader.h"
+#include "core/framework/plugin_loader.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 
 #include <filesystem>
 
-#include "core/registry.h"
+#include "core/framework/registry.h"
 #include "test_util.h"
 
 namespace counterpoise {

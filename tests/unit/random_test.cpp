@@ -1,4 +1,4 @@
-#include "core/random.h"
+#include "core/framework/random.h"
 
 #include <gtest/gtest.h>
 

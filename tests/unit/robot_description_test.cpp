@@ -1,6 +1,6 @@
 // Reading URDF into a RobotDescription: document order, frames and inertias, every rejected
 // input with its message, and forward kinematics / CoM against hand computations.
-#include "core/robot_description.h"
+#include "core/model/robot_description.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/errors.h"
+#include "core/framework/errors.h"
 #include "test_util.h"
 
 namespace counterpoise {

@@ -1,6 +1,6 @@
 // The runner end to end on the real pendulum plant: result folder, atomicity, reproducibility,
 // and the physics the example experiment shows.
-#include "core/runner.h"
+#include "core/experiment/runner.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/errors.h"
-#include "core/result_folder.h"
-#include "core/trace.h"
+#include "core/framework/errors.h"
+#include "core/experiment/result_folder.h"
+#include "core/experiment/trace.h"
 #include "test_util.h"
 
 namespace counterpoise {

@@ -16,11 +16,11 @@
 #include <set>
 #include <thread>
 
-#include "core/config.h"
-#include "core/errors.h"
-#include "core/experiment.h"
-#include "core/sweep.h"
-#include "core/sweep_runner.h"
+#include "core/framework/config.h"
+#include "core/framework/errors.h"
+#include "core/experiment/experiment.h"
+#include "core/sweep/sweep.h"
+#include "core/sweep/sweep_runner.h"
 #include "test_util.h"
 
 extern char** environ;

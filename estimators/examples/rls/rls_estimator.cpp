@@ -6,11 +6,11 @@
 // one scalar RLS update of a 4×4 covariance, weighted by the sensor noise, with exponential
 // forgetting; a force innovation above a threshold for a few samples resets the covariance so a
 // new load is picked up at once. The tool beyond the sensor is taken out with the shared
-// core/payload_math.h functions, like the built-in estimators.
+// core/model/payload_math.h functions, like the built-in estimators.
 #include <cmath>
 
-#include "core/payload_math.h"
-#include "core/registry.h"
+#include "core/model/payload_math.h"
+#include "core/framework/registry.h"
 
 namespace {
 

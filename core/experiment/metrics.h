@@ -1,0 +1,40 @@
+// The experiment metrics, defined once and used by every experiment (docs/config.md, "Metrics").
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include "core/framework/plant.h"
+#include "core/experiment/trace.h"
+
+namespace counterpoise {
+
+/// Mean of `column` over rows with t0 <= t <= t1; NaN when there are none.
+double MeanOver(const Trace& trace, int column, double t0, double t1);
+
+/// `column` smoothed by a trailing moving average over `window` seconds.
+std::vector<double> MovingAverage(const Trace& trace, int column, double window);
+
+/// Time windows of the payload schedule that the metrics use.
+struct ScheduleWindows {
+  double reference_start = 1.0, reference_end = 2.5;  ///< quiet standing before the first load
+  double plateau_start = 0, plateau_end = 0;          ///< last 2 s of the full-load hold
+  bool has_plateau = false;
+  /// [start, end) intervals excluded from the steady-state maxima: each event plus 1 s.
+  std::vector<std::pair<double, double>> transients;
+};
+ScheduleWindows CalcScheduleWindows(const std::vector<PayloadEventInfo>& events, double duration);
+
+/// The metrics of a run: its outcome, and every metric whose trace columns the run has:
+///  - reference: each quantity's mean over 1.0–2.5 s;
+///  - load direction: the horizontal unit vector from the true CoM's to the basket's ground
+///    projection at t = 0;
+///  - com/zmp/pelvis_shift_toward_load_plateau_m: signed displacement along it from the
+///    reference, averaged over the last 2 s of the full-load hold (true CoM, measured ZMP, pelvis);
+///  - com/zmp_deviation_max_m: largest horizontal distance from the reference from t = 1 s on
+///    (the ZMP after a 20 ms moving average); *_steady_max_m: the same, counting only from 1 s
+///    after each load or unload ends;
+///  - zmp_return_error_m: distance of the ZMP's mean over the last 2 s from the reference.
+nlohmann::json ComputeMetrics(const Trace& trace, const PlantStatus& status, const PlantInfo& plant,
+                              double duration);
+
+}  // namespace counterpoise

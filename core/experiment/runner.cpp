@@ -1,0 +1,318 @@
+#include "core/experiment/runner.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <ctime>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
+
+#include "core/framework/build_info.h"
+#include "core/experiment/metrics.h"
+#include "core/framework/plugin_loader.h"
+#include "core/experiment/result_folder.h"
+#include "core/sensing/sensor_screen.h"
+#include "core/experiment/trace.h"
+
+namespace counterpoise {
+
+std::string ToString(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kCompleted: return "completed";
+    case Outcome::kFell: return "fell";
+    case Outcome::kIntegratorFailed: return "integrator_failed";
+    case Outcome::kNumericalFailure: return "numerical_failure";
+  }
+  return "unknown";
+}
+
+const ForceTorqueSample& SensorSnapshot::ForceTorque(const std::string& name) const {
+  for (const auto& sample : force_torque) {
+    if (sample.sensor == name) return sample;
+  }
+  throw std::out_of_range("no force/torque sensor named '" + name + "'");
+}
+
+int RunSummary::exit_code() const {
+  if (status != "complete") return 1;
+  return (outcome == Outcome::kCompleted || outcome == Outcome::kFell) ? 0 : 1;
+}
+
+Components BuildComponents(const ExperimentConfig& config) {
+  Components c;
+  c.plant = CreateComponent(*config.plant.entry, config.plant.config, BuildContext{});
+  const BuildContext context{&c.plant->info(), c.plant->robot_model()};
+  c.estimator = CreateComponent(*config.estimator.entry, config.estimator.config, context);
+  c.controller = CreateComponent(*config.controller.entry, config.controller.config, context);
+  return c;
+}
+
+namespace {
+
+std::string IsoTime(std::chrono::system_clock::time_point when) {
+  const std::time_t t = std::chrono::system_clock::to_time_t(when);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof(buffer), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+const std::vector<std::string> kWristColumns = {
+    "t",  "fx", "fy", "fz", "tx", "ty", "tz", "gx",  "gy",  "gz",
+    "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};
+
+void AppendWristRow(const WristSample& s, std::vector<double>* row) {
+  const double nan = std::nan("");
+  row->clear();
+  row->push_back(s.t);
+  for (int i = 0; i < 3; ++i) row->push_back(s.wrench.force[i]);
+  for (int i = 0; i < 3; ++i) row->push_back(s.wrench.torque[i]);
+  for (int i = 0; i < 3; ++i) row->push_back(s.gravity[i]);
+  for (const Eigen::Vector3d* v : {&s.accel, &s.omega, &s.alpha}) {
+    for (int i = 0; i < 3; ++i) row->push_back(s.has_motion ? (*v)[i] : nan);
+  }
+}
+
+// First non-finite entry of a command, as "q[joint]" or "qd[joint]"; empty when all are finite.
+std::string FirstNonFinite(const JointCommand& cmd, const PlantInfo& info) {
+  for (int i = 0; i < cmd.q.size(); ++i) {
+    if (!std::isfinite(cmd.q[i])) return "command q of joint " + info.joint_names[i];
+  }
+  for (int i = 0; i < cmd.qd.size(); ++i) {
+    if (!std::isfinite(cmd.qd[i])) return "command qd of joint " + info.joint_names[i];
+  }
+  return {};
+}
+
+// What of a valid estimate is not finite ("mass", "CoM"), or null.
+const char* FirstNonFinite(const PayloadEstimate& e) {
+  if (!e.valid) return nullptr;
+  if (!std::isfinite(e.mass)) return "mass";
+  if (!e.com.allFinite()) return "CoM";
+  return nullptr;
+}
+
+// Keeps the warnings logged during a run (by the runner or any plugin, through spdlog) for its
+// manifest, besides printing them as usual.
+class WarningCapture {
+ public:
+  WarningCapture() : sink_(std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(kKept)) {
+    sink_->set_level(spdlog::level::warn);
+    sink_->set_pattern("%v");
+    spdlog::default_logger()->sinks().push_back(sink_);
+  }
+  ~WarningCapture() {
+    auto& sinks = spdlog::default_logger()->sinks();
+    sinks.erase(std::remove(sinks.begin(), sinks.end(), sink_), sinks.end());
+  }
+  WarningCapture(const WarningCapture&) = delete;
+  WarningCapture& operator=(const WarningCapture&) = delete;
+
+  nlohmann::json warnings() const {
+    nlohmann::json list = nlohmann::json::array();
+    for (std::string w : sink_->last_formatted()) {
+      while (!w.empty() && (w.back() == '\n' || w.back() == '\r')) w.pop_back();
+      list.push_back(w);
+    }
+    return list;
+  }
+
+ private:
+  static constexpr std::size_t kKept = 100;  // a run that warns more says so often enough
+  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
+};
+
+class Manifest {
+ public:
+  Manifest(const ExperimentConfig& config, const RunOptions& options, const Components& c) {
+    json_["counterpoise_version"] = build_info::kVersion;
+    json_["git_commit"] = build_info::kGitCommit;
+    json_["build_type"] = build_info::kBuildType;
+    json_["compiler"] = build_info::kCompiler;
+    for (const auto& dep : build_info::kDependencies) json_["dependencies"][dep[0]] = dep[1];
+    json_["config_file"] = config.source_file;
+    json_["seed"] = config.seed;
+    json_["command_line"] = options.command_line;
+    json_["host"] = HostName();
+    json_["plugins"] = LoadedPlugins();
+    json_["components"] = {
+        {"plant", {{"type", config.plant.type}, {"origin", config.plant.entry->origin}}},
+        {"estimator", {{"type", config.estimator.type}, {"origin", config.estimator.entry->origin}}},
+        {"controller", {{"type", config.controller.type}, {"origin", config.controller.entry->origin}}}};
+    nlohmann::json oracles = nlohmann::json::array();
+    if (c.estimator->needs_ground_truth()) oracles.push_back("estimator." + config.estimator.type);
+    if (c.controller->needs_ground_truth()) oracles.push_back("controller." + config.controller.type);
+    json_["ground_truth_used_by"] = oracles;
+    json_["start_time"] = IsoTime(std::chrono::system_clock::now());
+  }
+
+  void Write(const ResultFolder& folder, const std::string& status, const std::string& error = {}) {
+    json_["status"] = status;
+    if (status != "running") json_["end_time"] = IsoTime(std::chrono::system_clock::now());
+    if (!error.empty()) json_["error"] = error;
+    folder.WriteFile("manifest.json", json_.dump(2) + "\n");
+  }
+
+  nlohmann::json& json() { return json_; }
+
+ private:
+  nlohmann::json json_;
+};
+
+}  // namespace
+
+RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& options) {
+  Components c = BuildComponents(config);
+  const PlantInfo& info = c.plant->info();
+  ResultFolder folder(options.out_dir, options.force);
+
+  Manifest manifest(config, options, c);
+  manifest.Write(folder, "running");
+  folder.WriteFile("config.resolved.yaml", EmitYaml(config.resolved));
+
+  RunSummary summary;
+  summary.dir = folder.dir();
+  const WarningCapture warnings;
+  const auto wall_start = std::chrono::steady_clock::now();
+  try {
+    RandomStreams random(config.seed);
+    std::unique_ptr<PlantSimulation> sim = c.plant->Start(random);
+
+    std::vector<std::string> columns = {"t", "zmp_x", "zmp_y", "zmp_fz"};
+    for (const auto& joint : info.joint_names) columns.push_back("q_" + joint);
+    for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "wrist_nonfinite",
+                             "wrist_stale", "wrist_saturated", "sensor_repairs"}) {
+      columns.push_back(name);
+    }
+    for (const auto& name : c.plant->TraceColumns()) columns.push_back(name);
+    for (const auto& name : c.estimator->TraceColumns()) columns.push_back("est_" + name);
+    for (const auto& name : c.controller->TraceColumns()) columns.push_back("ctrl_" + name);
+    Trace trace(columns);
+    auto trace_csv = std::make_unique<CsvWriter>(folder.TemporaryPath("trace.csv"), columns);
+    std::vector<std::unique_ptr<CsvWriter>> wrist_csv;
+    if (config.log.wrist_samples) {
+      for (const auto& name : info.wrist_sensors) {
+        wrist_csv.push_back(std::make_unique<CsvWriter>(
+            folder.TemporaryPath(name + ".csv"), kWristColumns));
+      }
+    }
+
+    const bool truth_needed = c.estimator->needs_ground_truth() || c.controller->needs_ground_truth();
+    const double dt = 1.0 / config.control_rate;
+    const long ticks = std::lround(config.duration * config.control_rate);
+    PlantStatus status = sim->AdvanceTo(0.0);
+    SensorSnapshot sensors = sim->Sense();
+    SensorScreen screen;
+    screen.Repair(&sensors);
+    std::unique_ptr<ComponentState> estimator_state = c.estimator->AllocateState();
+    std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(sensors);
+    std::vector<double> row, wrist_row;
+    PayloadEstimate estimate;
+    JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
+    auto last_progress = wall_start;
+
+    for (long k = 0; k <= ticks && status.ok(); ++k) {
+      const double t = static_cast<double>(k) * dt;
+      if (k > 0) {
+        status = sim->AdvanceTo(t);
+        if (!status.ok()) break;
+        sensors = sim->Sense();
+        screen.Repair(&sensors);
+      }
+      GroundTruth truth;
+      const bool log_row = k % config.log.every == 0;
+      if (truth_needed || log_row) truth = sim->Truth();
+      const GroundTruth* oracle = truth_needed ? &truth : nullptr;
+
+      if (!sensors.wrists.empty()) {
+        screen.UpdateEstimate(*c.estimator, EstimatorInput{sensors.wrists.front(), oracle}, *estimator_state, &estimate);
+        if (const char* bad = FirstNonFinite(estimate)) {
+          status = {Outcome::kNumericalFailure, t, std::string("non-finite ") + bad +
+                                                       " of the payload estimate from estimator " + config.estimator.type};
+          break;
+        }
+      }
+      c.controller->Update(ControllerInput{sensors, estimate, oracle}, *controller_state, &command);
+      if (const std::string bad = FirstNonFinite(command, info); !bad.empty()) {
+        status = {Outcome::kNumericalFailure, t, "non-finite " + bad + " from controller " +
+                                                     config.controller.type};
+      }
+
+      for (std::size_t w = 0; w < wrist_csv.size(); ++w) {
+        AppendWristRow(sensors.wrists[w], &wrist_row);
+        wrist_csv[w]->Write(wrist_row);
+      }
+      if (log_row) {
+        row.clear();
+        row.push_back(t);
+        row.push_back(sensors.zmp.position.x());
+        row.push_back(sensors.zmp.position.y());
+        row.push_back(sensors.zmp.normal_force);
+        for (int i = 0; i < sensors.joints.q.size(); ++i) row.push_back(sensors.joints.q[i]);
+        row.push_back(estimate.mass);
+        for (int i = 0; i < 3; ++i) row.push_back(estimate.com[i]);
+        row.push_back(estimate.valid ? 1.0 : 0.0);
+        const ScreenCounts& counts = screen.counts();
+        for (long n : {counts.wrist_nonfinite, counts.wrist_stale, counts.wrist_saturated, counts.sensor_repairs}) {
+          row.push_back(static_cast<double>(n));
+        }
+        sim->AppendTrace(&row);
+        c.estimator->AppendTrace(*estimator_state, &row);
+        c.controller->AppendTrace(*controller_state, &row);
+        trace.Append(row);
+        trace_csv->Write(row);
+      }
+      if (!status.ok()) break;
+      sim->Command(command);
+
+      if (options.progress) {
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_progress > std::chrono::seconds(2)) {
+          last_progress = now;
+          std::cerr << "  t = " << t << " / " << config.duration << " s simulated\n";
+        }
+      }
+    }
+
+    trace_csv->Close();
+    folder.Commit("trace.csv");
+    for (std::size_t w = 0; w < wrist_csv.size(); ++w) {
+      wrist_csv[w]->Close();
+      folder.Commit(info.wrist_sensors[w] + ".csv");
+    }
+    nlohmann::json metrics = ComputeMetrics(trace, status, info, config.duration);
+    const ScreenCounts& counts = screen.counts();
+    metrics["wrist_samples_nonfinite"] = counts.wrist_nonfinite;
+    metrics["wrist_samples_stale"] = counts.wrist_stale;
+    metrics["wrist_samples_saturated"] = counts.wrist_saturated;
+    metrics["sensor_readings_repaired"] = counts.sensor_repairs;
+    metrics["zmp_readings_invalid"] = counts.zmp_invalid;
+    folder.WriteFile("metrics.json", metrics.dump(2) + "\n");
+
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+    manifest.json()["wall_time_s"] = wall;
+    manifest.json()["outcome"] = ToString(status.outcome);
+    manifest.json()["warnings"] = warnings.warnings();
+    summary.status = "complete";
+    summary.outcome = status.outcome;
+    summary.message = status.message;
+    manifest.Write(folder, "complete");
+  } catch (const std::exception& e) {
+    summary.status = "failed";
+    summary.message = e.what();
+    // Half-written streams must not survive next to a manifest that says what happened.
+    std::error_code ec;
+    for (const auto& item : std::filesystem::directory_iterator(folder.dir(), ec)) {
+      if (item.path().extension() == ".tmp") std::filesystem::remove(item.path(), ec);
+    }
+    manifest.Write(folder, "failed", e.what());
+  }
+  return summary;
+}
+
+}  // namespace counterpoise

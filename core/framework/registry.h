@@ -1,0 +1,160 @@
+// The component registry: plants, payload estimators and balance controllers by name.
+//
+// A component registers with one line in its own source file:
+//
+//   COUNTERPOISE_REGISTER_ESTIMATOR(RlsEstimator, "rls", "recursive least squares, O(1) a sample");
+//
+// The class has a nested `Config` struct (see core/framework/config.h) and a constructor taking
+// `(const Config&)` or `(const Config&, const BuildContext&)`. Built into the framework, the line
+// registers at load time; compiled into a plugin (the CMake helper defines COUNTERPOISE_PLUGIN),
+// the same line also exports the plugin API version that the loader checks before accepting it.
+#pragma once
+
+#include <any>
+#include <functional>
+#include <memory>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "core/framework/balance_controller.h"
+#include "core/framework/config.h"
+#include "core/framework/payload_estimator.h"
+#include "core/framework/plant.h"
+
+/// Version of the plugin ABI: bump on any change to the interfaces or the registry's structures.
+#ifndef COUNTERPOISE_PLUGIN_API_VERSION
+#define COUNTERPOISE_PLUGIN_API_VERSION 2
+#endif
+
+namespace counterpoise {
+
+/// Name of the exported function every plugin has: `extern "C" int NAME()`, the API version.
+inline constexpr const char* kPluginApiVersionSymbol = "counterpoise_plugin_api_version";
+/// The API version of this build.
+inline constexpr int kPluginApiVersion = COUNTERPOISE_PLUGIN_API_VERSION;
+
+/// What a component may look at when it is built (after the plant).
+struct BuildContext {
+  const PlantInfo* plant = nullptr;         ///< null when the plant itself is being built
+  const RobotModel* robot_model = nullptr;  ///< the plant's robot description, if it has one
+};
+
+template <class Interface>
+struct ComponentTraits;
+template <>
+struct ComponentTraits<Plant> { static constexpr const char* kKind = "plant"; };
+template <>
+struct ComponentTraits<PayloadEstimator> { static constexpr const char* kKind = "estimator"; };
+template <>
+struct ComponentTraits<BalanceController> { static constexpr const char* kKind = "controller"; };
+
+/// A registered component type, with its config handling erased behind functions.
+template <class Interface>
+struct ComponentEntry {
+  std::string name;
+  std::string description;
+  std::string origin;  ///< "built-in", or the plugin file it came from
+  std::function<std::any(const ConfigSource&, const YAML::Node&, const std::string&)> read_config;
+  std::function<YAML::Node(const std::any&)> write_config;
+  std::function<std::vector<KeyDoc>()> list_keys;
+  std::function<std::unique_ptr<Interface>(const std::any&, const BuildContext&)> create;
+};
+
+/// All registered components of one kind.
+template <class Interface>
+class Registry {
+ public:
+  const ComponentEntry<Interface>* Find(const std::string& name) const;
+  /// Throws InputError naming the kind, the name and the registered alternatives.
+  const ComponentEntry<Interface>& Get(const std::string& name) const;
+  std::vector<std::string> Names() const;
+  const std::vector<ComponentEntry<Interface>>& entries() const { return entries_; }
+
+  /// Adds an entry; throws InputError if the name is taken.
+  void Add(ComponentEntry<Interface> entry);
+
+ private:
+  std::vector<ComponentEntry<Interface>> entries_;
+};
+
+template <class Interface>
+Registry<Interface>& GetRegistry();
+template <>
+Registry<Plant>& GetRegistry<Plant>();
+template <>
+Registry<PayloadEstimator>& GetRegistry<PayloadEstimator>();
+template <>
+Registry<BalanceController>& GetRegistry<BalanceController>();
+
+/// Builds a component from its entry, turning any exception of its constructor into an
+/// InputError that names the component and where it came from.
+template <class Interface>
+std::unique_ptr<Interface> CreateComponent(const ComponentEntry<Interface>& entry,
+                                           const std::any& config, const BuildContext& context);
+
+namespace detail {
+
+/// Called by the registration line. `api_version` comes first and is checked before `entry` is
+/// touched, so a plugin built against another layout is refused, not misread.
+template <class Interface>
+void RegisterComponent(int api_version, ComponentEntry<Interface> entry);
+
+template <class Interface, class Component>
+ComponentEntry<Interface> MakeEntry(const char* name, const char* description) {
+  using Config = typename Component::Config;
+  ComponentEntry<Interface> entry;
+  entry.name = name;
+  entry.description = description;
+  entry.read_config = [](const ConfigSource& source, const YAML::Node& node,
+                         const std::string& path) -> std::any {
+    return ReadConfig<Config>(source, node, path);
+  };
+  entry.write_config = [](const std::any& config) {
+    return WriteConfig(std::any_cast<const Config&>(config));
+  };
+  entry.list_keys = [] { return ListConfigKeys<Config>(); };
+  entry.create = [](const std::any& config,
+                    const BuildContext& context) -> std::unique_ptr<Interface> {
+    const Config& typed = std::any_cast<const Config&>(config);
+    if constexpr (std::is_constructible_v<Component, const Config&, const BuildContext&>) {
+      return std::make_unique<Component>(typed, context);
+    } else {
+      return std::make_unique<Component>(typed);
+    }
+  };
+  return entry;
+}
+
+template <class Interface, class Component>
+struct Registrar {
+  static_assert(std::is_base_of_v<Interface, Component>,
+                "a registered component must derive from its interface");
+  Registrar(const char* name, const char* description) {
+    RegisterComponent<Interface>(COUNTERPOISE_PLUGIN_API_VERSION,
+                                 MakeEntry<Interface, Component>(name, description));
+  }
+};
+
+}  // namespace detail
+}  // namespace counterpoise
+
+#define COUNTERPOISE_DETAIL_CONCAT2(a, b) a##b
+#define COUNTERPOISE_DETAIL_CONCAT(a, b) COUNTERPOISE_DETAIL_CONCAT2(a, b)
+#define COUNTERPOISE_DETAIL_REGISTER(Interface, Class, name, description)      \
+  static const ::counterpoise::detail::Registrar<Interface, Class>             \
+      COUNTERPOISE_DETAIL_CONCAT(counterpoise_registrar_, __LINE__)(name, description)
+
+#define COUNTERPOISE_REGISTER_PLANT(Class, name, description) \
+  COUNTERPOISE_DETAIL_REGISTER(::counterpoise::Plant, Class, name, description)
+#define COUNTERPOISE_REGISTER_ESTIMATOR(Class, name, description) \
+  COUNTERPOISE_DETAIL_REGISTER(::counterpoise::PayloadEstimator, Class, name, description)
+#define COUNTERPOISE_REGISTER_CONTROLLER(Class, name, description) \
+  COUNTERPOISE_DETAIL_REGISTER(::counterpoise::BalanceController, Class, name, description)
+
+#ifdef COUNTERPOISE_PLUGIN
+// Every translation unit of a plugin carries this weak definition; the linker keeps one.
+extern "C" __attribute__((visibility("default"), weak)) int counterpoise_plugin_api_version() {
+  return COUNTERPOISE_PLUGIN_API_VERSION;
+}
+#endif

@@ -1,0 +1,134 @@
+#include "core/model/payload_math.h"
+
+#include <Eigen/Geometry>
+
+namespace counterpoise {
+namespace {
+
+Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d s;
+  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return s;
+}
+
+// I·v = L(v)·p for the inertia vector p = (xx, yy, zz, xy, xz, yz).
+Eigen::Matrix<double, 3, 6> InertiaTimesVectorMap(const Eigen::Vector3d& v) {
+  Eigen::Matrix<double, 3, 6> L;
+  L << v.x(), 0, 0, v.y(), v.z(), 0,  //
+      0, v.y(), 0, v.x(), 0, v.z(),   //
+      0, 0, v.z(), 0, v.x(), v.y();
+  return L;
+}
+
+}  // namespace
+
+double CalcStaticMass(const Eigen::Vector3d& force, const Eigen::Vector3d& total_acceleration) {
+  const double a2 = total_acceleration.squaredNorm();
+  if (a2 <= 0) return 0.0;
+  return std::sqrt(force.squaredNorm() / a2);
+}
+
+Eigen::Vector3d CalcStaticCom(const Wrench& wrench) {
+  const double f2 = wrench.force.squaredNorm();
+  if (f2 <= 0) return Eigen::Vector3d::Zero();
+  return wrench.force.cross(wrench.torque) / f2;
+}
+
+Wrench CalcBodyWrench(const RigidBodyInertia& body, const WristSample& s) {
+  Wrench w;
+  const Eigen::Vector3d& c = body.com;
+  w.force = body.mass * (s.gravity - s.accel - s.alpha.cross(c) - s.omega.cross(s.omega.cross(c)));
+  w.torque = c.cross(w.force) - body.inertia * s.alpha - s.omega.cross(body.inertia * s.omega);
+  return w;
+}
+
+Wrench CalcStaticBodyWrench(const RigidBodyInertia& body, const Eigen::Vector3d& gravity) {
+  Wrench w;
+  w.force = body.mass * gravity;
+  w.torque = body.com.cross(w.force);
+  return w;
+}
+
+Wrench CompensateTool(const WristSample& sample, const RigidBodyInertia& tool, const Wrench& bias) {
+  const Wrench t = sample.has_motion ? CalcBodyWrench(tool, sample) : CalcStaticBodyWrench(tool, sample.gravity);
+  Wrench w;
+  w.force = sample.wrench.force - bias.force - t.force;
+  w.torque = sample.wrench.torque - bias.torque - t.torque;
+  return w;
+}
+
+Eigen::Matrix3d InertiaFromVector(const Eigen::Matrix<double, 6, 1>& p) {
+  Eigen::Matrix3d I;
+  I << p[0], p[3], p[4], p[3], p[1], p[5], p[4], p[5], p[2];
+  return I;
+}
+
+Eigen::Matrix<double, 6, 1> CalcNewtonEulerWrench(const NewtonEulerParameters& p, const WristSample& s,
+                                                   Eigen::Matrix<double, 6, 4>* d_mass_com,
+                                                   Eigen::Matrix<double, 6, 6>* d_inertia) {
+  // f = m·(g − a − K·c) with K = [α]× + [ω]×[ω]×, linear in c.
+  const Eigen::Matrix3d W = Skew(s.omega);
+  const Eigen::Matrix3d K = Skew(s.alpha) + W * W;
+  const Eigen::Vector3d u = s.gravity - s.accel - K * p.com;
+  const Eigen::Vector3d f = p.mass * u;
+  const Eigen::Matrix3d I = InertiaFromVector(p.inertia);
+  const Eigen::Vector3d n = p.com.cross(f) - I * s.alpha - s.omega.cross(I * s.omega);
+  Eigen::Matrix<double, 6, 1> out;
+  out << f + p.bias.head<3>(), n + p.bias.tail<3>();
+  if (d_mass_com != nullptr) {
+    const Eigen::Matrix3d df_dc = -p.mass * K;
+    d_mass_com->block<3, 1>(0, 0) = u;
+    d_mass_com->block<3, 3>(0, 1) = df_dc;
+    d_mass_com->block<3, 1>(3, 0) = p.com.cross(u);
+    d_mass_com->block<3, 3>(3, 1) = -Skew(f) + Skew(p.com) * df_dc;
+  }
+  if (d_inertia != nullptr) {
+    d_inertia->topRows<3>().setZero();
+    d_inertia->bottomRows<3>() = -InertiaTimesVectorMap(s.alpha) - W * InertiaTimesVectorMap(s.omega);
+  }
+  return out;
+}
+
+RigidBodyInertia CombineMasses(const RigidBodyInertia& hand, double object_mass, const Eigen::Vector3d& object_com) {
+  RigidBodyInertia link;
+  link.mass = hand.mass + object_mass;
+  link.com = link.mass > 0 ? (hand.mass * hand.com + object_mass * object_com) / link.mass : hand.com;
+  // Parallel-axis theorem for the hand's inertia about the combined CoM; the object as a point.
+  auto shift = [](double m, const Eigen::Vector3d& d) {
+    return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  };
+  link.inertia = hand.inertia + shift(hand.mass, hand.com - link.com) + shift(object_mass, object_com - link.com);
+  return link;
+}
+
+RigidBodyInertia ResolveTool(const ToolConfig& config, const PlantInfo* plant) {
+  RigidBodyInertia tool;
+  if (config.source == "config") {
+    tool.mass = config.mass;
+    tool.com = config.com;
+    tool.inertia = config.inertia_diagonal.asDiagonal();
+  } else if (config.source == "model" && plant != nullptr && !plant->wrist_tool_mass.empty()) {
+    tool.mass = plant->wrist_tool_mass.front();
+    tool.com = plant->wrist_tool_com.front();
+    tool.inertia = plant->wrist_tool_inertia.front();
+  }
+  return tool;
+}
+
+bool TareState::Feed(double t, const Wrench& compensated, double duration) {
+  if (done || duration <= 0) return false;
+  if (start < 0) start = t;
+  if (t - start < duration) {
+    sum += ToVector(compensated);
+    ++count;
+    return true;
+  }
+  if (count > 0) {
+    bias.force = sum.head<3>() / count;
+    bias.torque = sum.tail<3>() / count;
+  }
+  done = true;
+  return false;
+}
+
+}  // namespace counterpoise
