@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(counterpoise VERSION 0.1.0 LANGUAGES CXX)
 
-# Simbody 3.7's headers do not compile as C++20.
+# Simbody 3.7's headers do not compile as C++20. Every target also carries cxx_std_17 as a compile
+# feature, so that a plugin built against the installed package gets at least C++17.
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -10,19 +11,16 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release)
 endif()
-# Debian's Simbody is built without NDEBUG, and the layout of some of its inline classes
-# (StateImpl, Array_) depends on it: a translation unit that includes Simbody with NDEBUG defined
-# corrupts the heap in realizeTopology(). So no NDEBUG anywhere; Eigen's own run-time checks are
-# switched off separately. The project's checks never depend on NDEBUG (core/framework/errors.h).
-set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DEIGEN_NO_DEBUG" CACHE STRING "Release flags (no NDEBUG: see above)" FORCE)
-set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g -DEIGEN_NO_DEBUG" CACHE STRING "RelWithDebInfo flags (no NDEBUG)" FORCE)
+# Build flags are the configuration's own (CMakePresets.json sets the release preset's). The one
+# exception, NDEBUG in translation units that include Simbody, is the Simbody target's business:
+# see cmake/counterpoise-plugin.cmake.
 
 option(COUNTERPOISE_BUILD_TESTS "Build the unit tests and benchmarks" ON)
 option(COUNTERPOISE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (the asan preset)" OFF)
 option(COUNTERPOISE_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; the asan preset)" OFF)
 
 if(COUNTERPOISE_SANITIZE)
-  # Every target, the shared library and the plugins included; the Debian libraries stay
+  # Every target, the shared libraries and the plugins included; the Debian libraries stay
   # uninstrumented, which ASan and UBSan allow. A UB report aborts, so that a test fails on it.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -37,7 +35,7 @@ if(COUNTERPOISE_FUZZ)
     message(FATAL_ERROR "COUNTERPOISE_FUZZ needs clang (libFuzzer), found ${CMAKE_CXX_COMPILER_ID}: "
                         "use the asan preset")
   endif()
-  # Coverage feedback from the loaders inside the library; libFuzzer's own main is linked into the
+  # Coverage feedback from the loaders inside the libraries; libFuzzer's own main is linked into the
   # fuzz targets only (tests/fuzz), so the other executables keep theirs.
   add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
@@ -64,42 +62,67 @@ endif()
 # Project code is warning-free under these; dependency headers come in as SYSTEM.
 set(COUNTERPOISE_WARNINGS -Wall -Wextra)
 
-# Simbody's imported targets do not carry their include directory.
-add_library(counterpoise_simbody INTERFACE)
-target_include_directories(counterpoise_simbody SYSTEM INTERFACE ${Simbody_INCLUDE_DIR})
-target_link_libraries(counterpoise_simbody INTERFACE ${Simbody_LIBRARIES})
-
 add_library(counterpoise_urdfdom INTERFACE)
 target_include_directories(counterpoise_urdfdom SYSTEM INTERFACE ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(counterpoise_urdfdom INTERFACE ${urdfdom_LIBRARIES})
 
-execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+execute_process(COMMAND git rev-parse HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
   OUTPUT_VARIABLE COUNTERPOISE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT COUNTERPOISE_GIT_COMMIT)
   set(COUNTERPOISE_GIT_COMMIT "unknown")
 endif()
 
-# One shared library holds the framework and every built-in component, so that the
-# one-line static registrations in each source file always run when it is loaded.
-add_library(counterpoise SHARED)
-add_library(counterpoise::counterpoise ALIAS counterpoise)
-set_target_properties(counterpoise PROPERTIES
-  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
-  EXPORT_NAME counterpoise)
-target_include_directories(counterpoise PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
-  $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/counterpoise>)
-target_compile_options(counterpoise PRIVATE ${COUNTERPOISE_WARNINGS})
-target_link_libraries(counterpoise
-  PUBLIC Eigen3::Eigen
-  PRIVATE counterpoise_simbody counterpoise_urdfdom counterpoise_cvode Ceres::ceres
-          yaml-cpp spdlog::spdlog nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS} Threads::Threads)
+# The layout of an installed tree, which the build tree repeats, so that the framework finds its
+# components, models and scripts relative to its own file in both (core/framework/install_layout.h).
+set(COUNTERPOISE_COMPONENT_DIR ${CMAKE_INSTALL_LIBDIR}/counterpoise/components)
+set(COUNTERPOISE_DATA_DIR ${CMAKE_INSTALL_DATADIR}/counterpoise)
+file(RELATIVE_PATH COUNTERPOISE_COMPONENT_DIR_FROM_LIB /${CMAKE_INSTALL_LIBDIR} /${COUNTERPOISE_COMPONENT_DIR})
+file(RELATIVE_PATH COUNTERPOISE_DATA_DIR_FROM_LIB /${CMAKE_INSTALL_LIBDIR} /${COUNTERPOISE_DATA_DIR})
+file(RELATIVE_PATH COUNTERPOISE_LIB_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
+file(RELATIVE_PATH COUNTERPOISE_LIB_FROM_COMPONENTS /${COUNTERPOISE_COMPONENT_DIR} /${CMAKE_INSTALL_LIBDIR})
+set(COUNTERPOISE_LIBRARY_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
+set(COUNTERPOISE_COMPONENT_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${COUNTERPOISE_COMPONENT_DIR})
+# The data in the build tree: links to the sources, so that an edited model is used at once.
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/${COUNTERPOISE_DATA_DIR}/scripts)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/plants/models ${PROJECT_BINARY_DIR}/${COUNTERPOISE_DATA_DIR}/models SYMBOLIC)
+set(COUNTERPOISE_PLOT_SCRIPTS plot_run.py plot_sweep.py)
+foreach(script ${COUNTERPOISE_PLOT_SCRIPTS})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/scripts/${script}
+       ${PROJECT_BINARY_DIR}/${COUNTERPOISE_DATA_DIR}/scripts/${script} SYMBOLIC)
+endforeach()
+
+# counterpoise_add_plugin() and the Simbody target, as the installed package provides them.
+include(cmake/counterpoise-plugin.cmake)
+counterpoise_define_simbody_target()
+
+# A library of the framework: one per folder of core/, each linking only the layers below it.
+function(counterpoise_add_layer target export_name)
+  add_library(${target} SHARED ${ARGN})
+  add_library(counterpoise::${export_name} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES
+    VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR} EXPORT_NAME ${export_name}
+    LIBRARY_OUTPUT_DIRECTORY ${COUNTERPOISE_LIBRARY_OUTPUT_DIR}
+    INSTALL_RPATH "$ORIGIN")
+  target_compile_features(${target} PUBLIC cxx_std_17)
+  target_compile_options(${target} PRIVATE ${COUNTERPOISE_WARNINGS})
+endfunction()
+
+# A built-in component library: built like any plugin, put where the framework loads its
+# components from.
+function(counterpoise_add_builtin_component target)
+  set_target_properties(${target} PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${COUNTERPOISE_COMPONENT_OUTPUT_DIR}
+    INSTALL_RPATH "$ORIGIN/${COUNTERPOISE_LIB_FROM_COMPONENTS}")
+  target_compile_options(${target} PRIVATE ${COUNTERPOISE_WARNINGS})
+  install(TARGETS ${target} LIBRARY DESTINATION ${COUNTERPOISE_COMPONENT_DIR})
+endfunction()
 
 add_subdirectory(core)
 add_subdirectory(plants)
 add_subdirectory(estimators)
 add_subdirectory(controllers)
+# The command line loads the built-ins at start-up: building it builds them.
+add_dependencies(counterpoise_cli counterpoise_plants counterpoise_estimators counterpoise_controllers)
 
 if(COUNTERPOISE_BUILD_TESTS)
   enable_testing()

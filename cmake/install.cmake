@@ -1,39 +1,41 @@
-# The SDK: `cmake --install` puts the library, the command line, the public headers (under
-# include/counterpoise, so that plugins `#include "core/framework/registry.h"` as in the tree), the built-in
-# models and a CMake package. A plugin then needs three files (docs/writing-an-estimator.md):
+# The SDK: `cmake --install` puts the framework libraries, the built-in components, the command
+# line, the public headers (under include/counterpoise, so that plugins `#include
+# "core/framework/registry.h"` as in the tree), the built-in models, the plot scripts and a CMake
+# package. A plugin then needs three files (docs/writing-a-plugin.md):
 #   find_package(counterpoise CONFIG REQUIRED)
-#   counterpoise_add_estimator(my_estimator my_estimator.cpp)
+#   counterpoise_add_plugin(my_estimator KIND estimator SOURCES my_estimator.cpp)
 include(CMakePackageConfigHelpers)
 
 set(COUNTERPOISE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/counterpoise)
-# Installed binaries find the installed libraries next to them.
-set_target_properties(counterpoise counterpoise_cvode counterpoise_cli PROPERTIES
-  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN")
 
-install(TARGETS counterpoise EXPORT counterpoiseTargets
+set(COUNTERPOISE_LAYERS counterpoise_core counterpoise_model counterpoise_sensing
+    counterpoise_experiment counterpoise_sweep)
+install(TARGETS ${COUNTERPOISE_LAYERS} EXPORT counterpoiseTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise)
-# A private runtime dependency of the library (CVODE with its symbols hidden): installed beside it
-# and exported (CMake records a shared library's private shared dependencies for the linker), but
-# part of no interface a plugin compiles against.
-install(TARGETS counterpoise_cvode EXPORT counterpoiseTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(TARGETS counterpoise_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS counterpoise_cli EXPORT counterpoiseTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/core/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core
-  FILES_MATCHING PATTERN "*.h" PATTERN cli EXCLUDE)
-install(FILES ${CMAKE_BINARY_DIR}/generated/core/framework/build_info.h
+# The public headers: those of the libraries a plugin or a program links, never the command line's
+# or the components' own.
+foreach(layer framework model sensing experiment sweep)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core/${layer}
+    FILES_MATCHING PATTERN "*.h" PATTERN "plugin_registration.h" EXCLUDE)
+endforeach()
+install(FILES ${PROJECT_BINARY_DIR}/generated/core/framework/build_info.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core/framework)
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/plants/models/
-  DESTINATION ${CMAKE_INSTALL_DATADIR}/counterpoise/models)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/plants/models/ DESTINATION ${COUNTERPOISE_DATA_DIR}/models)
+list(TRANSFORM COUNTERPOISE_PLOT_SCRIPTS PREPEND ${PROJECT_SOURCE_DIR}/scripts/ OUTPUT_VARIABLE plot_scripts)
+install(PROGRAMS ${plot_scripts} DESTINATION ${COUNTERPOISE_DATA_DIR}/scripts)
 
 install(EXPORT counterpoiseTargets NAMESPACE counterpoise:: DESTINATION ${COUNTERPOISE_CMAKE_DIR})
-configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/counterpoise-config.cmake.in
-  ${CMAKE_BINARY_DIR}/cmake/counterpoise-config.cmake
-  INSTALL_DESTINATION ${COUNTERPOISE_CMAKE_DIR}
-  PATH_VARS CMAKE_INSTALL_DATADIR)
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/counterpoise-config.cmake.in
+  ${PROJECT_BINARY_DIR}/cmake/counterpoise-config.cmake
+  INSTALL_DESTINATION ${COUNTERPOISE_CMAKE_DIR})
 # The plugin API is checked at load time; the package version only has to match the minor version.
-write_basic_package_version_file(${CMAKE_BINARY_DIR}/cmake/counterpoise-config-version.cmake
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/cmake/counterpoise-config-version.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
-install(FILES ${CMAKE_BINARY_DIR}/cmake/counterpoise-config.cmake
-  ${CMAKE_BINARY_DIR}/cmake/counterpoise-config-version.cmake
+install(FILES ${PROJECT_BINARY_DIR}/cmake/counterpoise-config.cmake
+  ${PROJECT_BINARY_DIR}/cmake/counterpoise-config-version.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/counterpoise-plugin.cmake
+  ${PROJECT_SOURCE_DIR}/cmake/counterpoise-conformance.cmake
   DESTINATION ${COUNTERPOISE_CMAKE_DIR})

@@ -1,4 +1,6 @@
-target_sources(counterpoise PRIVATE
+# The built-in controllers: a component library like any controller plugin.
+counterpoise_add_plugin(counterpoise_controllers KIND controller SOURCES
   com_zmp.cpp
-  hold_posture.cpp
-)
+  hold_posture.cpp)
+counterpoise_add_builtin_component(counterpoise_controllers)
+target_link_libraries(counterpoise_controllers PRIVATE spdlog::spdlog)

@@ -1,42 +1,62 @@
-configure_file(framework/build_info.h.in ${CMAKE_BINARY_DIR}/generated/core/framework/build_info.h @ONLY)
+# One library per folder, each linking only the layers below it:
+#   framework (counterpoise::core) <- model <- sensing <- experiment <- sweep <- cli
+configure_file(framework/build_info.h.in ${PROJECT_BINARY_DIR}/generated/core/framework/build_info.h @ONLY)
 
-target_sources(counterpoise PRIVATE
+# The framework: interfaces, plain data, registry, plugin loader, config, errors, random streams.
+# Neither links nor contains Simbody, Ceres or SUNDIALS (tests/CMakeLists.txt checks it).
+counterpoise_add_layer(counterpoise_core core
   framework/config.cpp
-  experiment/experiment.cpp
-  model/kinematics.cpp
-  experiment/metrics.cpp
-  model/model_description.cpp
-  model/payload_math.cpp
-  model/wrist_kinematics.cpp
-  experiment/estimator_log.cpp
+  framework/install_layout.cpp
   framework/plugin_loader.cpp
   framework/random.cpp
-  framework/registry.cpp
-  experiment/result_folder.cpp
-  model/robot_description.cpp
-  experiment/runner.cpp
-  sensing/sensor_faults.cpp
-  sensing/sensor_screen.cpp
-  sweep/sweep.cpp
-  sweep/sweep_runner.cpp
-  experiment/trace.cpp
-  model/zmp.cpp
-)
-target_compile_definitions(counterpoise PRIVATE COUNTERPOISE_MODEL_DIR="${CMAKE_SOURCE_DIR}/plants/models")
-# urdfdom's structure is read with the TinyXML it is built on (for document order and line numbers).
-target_link_libraries(counterpoise PRIVATE tinyxml)
+  framework/registry.cpp)
+target_include_directories(counterpoise_core PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/counterpoise>)
+# Public headers include Eigen (types.h) and yaml-cpp (config.h).
+target_link_libraries(counterpoise_core
+  PUBLIC Eigen3::Eigen yaml-cpp
+  PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
+target_compile_definitions(counterpoise_core PRIVATE
+  COUNTERPOISE_COMPONENT_DIR_FROM_LIB="${COUNTERPOISE_COMPONENT_DIR_FROM_LIB}"
+  COUNTERPOISE_DATA_DIR_FROM_LIB="${COUNTERPOISE_DATA_DIR_FROM_LIB}")
 
-# Headers a plugin builds against (installed by the SDK).
-set(COUNTERPOISE_PUBLIC_HEADERS
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/balance_controller.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/config.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/errors.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/payload_estimator.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/plant.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/random.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/registry.h
-  ${CMAKE_CURRENT_SOURCE_DIR}/framework/types.h
-  PARENT_SCOPE)
+# The robot model: URDF and description files, kinematics, payload math, ZMP.
+counterpoise_add_layer(counterpoise_model model
+  model/kinematics.cpp
+  model/model_description.cpp
+  model/payload_math.cpp
+  model/robot_description.cpp
+  model/wrist_kinematics.cpp
+  model/zmp.cpp)
+# urdfdom's structure is read with the TinyXML it is built on (for document order and line numbers).
+target_link_libraries(counterpoise_model PUBLIC counterpoise_core PRIVATE counterpoise_urdfdom tinyxml)
+
+# Sensing on the host side: screening and injected faults.
+counterpoise_add_layer(counterpoise_sensing sensing
+  sensing/sensor_faults.cpp
+  sensing/sensor_screen.cpp)
+target_link_libraries(counterpoise_sensing PUBLIC counterpoise_model)
+
+# Experiments: the experiment file, the runner, result folders, traces, metrics, estimator logs.
+counterpoise_add_layer(counterpoise_experiment experiment
+  experiment/estimator_log.cpp
+  experiment/experiment.cpp
+  experiment/metrics.cpp
+  experiment/result_folder.cpp
+  experiment/runner.cpp
+  experiment/trace.cpp)
+# metrics.h includes nlohmann/json.
+target_link_libraries(counterpoise_experiment
+  PUBLIC counterpoise_sensing nlohmann_json::nlohmann_json
+  PRIVATE spdlog::spdlog Threads::Threads)
+
+# Sweeps: the sweep file and its expansion, the process pool.
+counterpoise_add_layer(counterpoise_sweep sweep
+  sweep/sweep.cpp
+  sweep/sweep_runner.cpp)
+target_link_libraries(counterpoise_sweep PUBLIC counterpoise_experiment PRIVATE Threads::Threads)
 
 add_executable(counterpoise_cli
   cli/main.cpp
@@ -45,8 +65,9 @@ add_executable(counterpoise_cli
   cli/model_commands.cpp
   cli/plot_commands.cpp
   cli/sweep_commands.cpp)
-set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise
-  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+add_executable(counterpoise::cli ALIAS counterpoise_cli)
+set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise EXPORT_NAME cli
+  RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}
+  INSTALL_RPATH "$ORIGIN/${COUNTERPOISE_LIB_FROM_BIN}")
 target_compile_options(counterpoise_cli PRIVATE ${COUNTERPOISE_WARNINGS})
-target_link_libraries(counterpoise_cli PRIVATE counterpoise CLI11::CLI11 yaml-cpp)
-target_compile_definitions(counterpoise_cli PRIVATE COUNTERPOISE_SCRIPTS_DIR="${CMAKE_SOURCE_DIR}/scripts")
+target_link_libraries(counterpoise_cli PRIVATE counterpoise_sweep CLI11::CLI11)

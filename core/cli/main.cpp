@@ -40,6 +40,7 @@ int Main(int argc, char** argv) {
   }
 
   try {
+    LoadBuiltinComponents();
     if (!detail::BuiltinRegistrationErrors().empty()) {
       throw std::logic_error("internal error: " + detail::BuiltinRegistrationErrors().front());
     }

@@ -26,6 +26,7 @@
 
 #include "core/cli/commands.h"
 #include "core/framework/errors.h"
+#include "core/framework/install_layout.h"
 
 extern char** environ;
 
@@ -45,7 +46,8 @@ constexpr const char* kExpectedFolder =
 constexpr const char* kExpectedSweepFolder =
     "expected a sweep folder of `counterpoise sweep` (sweep.json, summary.csv, runs/)";
 
-// The script `name`: in COUNTERPOISE_SCRIPTS_DIR when set, else in the source tree's scripts/.
+// The script `name`: in COUNTERPOISE_SCRIPTS_DIR when set, else in the installed (or built)
+// tree's <datadir>/counterpoise/scripts (core/framework/install_layout.h).
 fs::path Script(const char* name) {
   if (const char* env = std::getenv("COUNTERPOISE_SCRIPTS_DIR"); env != nullptr && *env != '\0') {
     const fs::path dir(env);
@@ -55,11 +57,11 @@ fs::path Script(const char* name) {
     }
     return dir / name;
   }
-  const fs::path dir(COUNTERPOISE_SCRIPTS_DIR);
+  const fs::path dir = DataDir() / "scripts";
   if (!fs::is_regular_file(dir / name)) {
     throw RunError((dir / name).string() +
-                   ": not found; the plot script ships in the source tree's scripts/ folder (set "
-                   "COUNTERPOISE_SCRIPTS_DIR to the folder that holds it)");
+                   ": not found; the plot scripts are installed beside the models (set "
+                   "COUNTERPOISE_SCRIPTS_DIR to the folder that holds them)");
   }
   return dir / name;
 }

@@ -13,6 +13,7 @@
 #include <mutex>
 
 #include "core/framework/errors.h"
+#include "core/framework/install_layout.h"
 #include "core/framework/plugin_registration.h"
 #include "core/framework/registry.h"
 
@@ -43,11 +44,17 @@ const std::vector<std::string>& BuiltinRegistrationErrors() { return BuiltinErro
 
 namespace {
 
-std::mutex g_mutex;
+std::recursive_mutex g_mutex;
 std::vector<std::string>& Loaded() {
   static std::vector<std::string> loaded;
   return loaded;
 }
+// The built-in component libraries loaded (or found linked in), canonical paths.
+std::vector<std::string>& BuiltinLoaded() {
+  static std::vector<std::string> loaded;
+  return loaded;
+}
+bool g_builtins_started = false;
 
 [[noreturn]] void Refuse(const std::string& path, const std::string& reason) {
   throw InputError("plugin " + path + " refused: " + reason);
@@ -83,8 +90,14 @@ std::string WhyNot(const std::string& path, int error, const char* missing) {
 
 }  // namespace
 
-void LoadPlugin(const std::string& path_text) {
-  std::lock_guard<std::mutex> lock(g_mutex);
+namespace {
+
+bool Contains(const std::vector<std::string>& list, const std::string& item) {
+  return std::find(list.begin(), list.end(), item) != list.end();
+}
+
+// LoadPlugin for a plugin (`builtin` false) or a built-in component library.
+void LoadComponentLibrary(const std::string& path_text, bool builtin) {
   std::error_code ec;
   const std::filesystem::path path = std::filesystem::absolute(path_text, ec).lexically_normal();
   struct stat info {};
@@ -98,11 +111,19 @@ void LoadPlugin(const std::string& path_text) {
     ::close(fd);
   }
   const std::string canonical = std::filesystem::canonical(path, ec).string();
-  auto& loaded = Loaded();
-  if (std::find(loaded.begin(), loaded.end(), canonical) != loaded.end()) return;
+  if (Contains(Loaded(), canonical) || Contains(BuiltinLoaded(), canonical)) return;
+  auto& loaded = builtin ? BuiltinLoaded() : Loaded();
+  // A library already in the process (a test links a component library to reach its internals)
+  // registered its components as built-in when it was loaded; opening it again would run nothing.
+  if (void* present = builtin ? dlopen(canonical.c_str(), RTLD_NOW | RTLD_NOLOAD) : nullptr) {
+    dlclose(present);
+    loaded.push_back(canonical);
+    return;
+  }
 
   detail::PluginLoadContext context;
   context.path = path_text;
+  context.origin = builtin ? "built-in" : path_text;
   detail::SetCurrentPluginLoad(&context);
   // RTLD_NOW: an unresolved symbol is refused here, not as a crash in the middle of a run.
   void* handle = dlopen(canonical.c_str(), RTLD_NOW | RTLD_LOCAL);
@@ -148,6 +169,48 @@ void LoadPlugin(const std::string& path_text) {
   loaded.push_back(canonical);
 }
 
+}  // namespace
+
+void LoadBuiltinComponents() {
+  std::lock_guard<std::recursive_mutex> lock(g_mutex);
+  if (g_builtins_started) return;
+  g_builtins_started = true;
+  const std::filesystem::path dir = BuiltinComponentDir();
+  std::error_code ec;
+  std::vector<std::string> files;
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().extension() == ".so") files.push_back(it->path().string());
+  }
+  if (ec) {
+    detail::RecordRegistrationError(nullptr, "the built-in components' folder " + dir.string() +
+                                                 " cannot be read: " + ec.message());
+    return;
+  }
+  if (files.empty()) {
+    detail::RecordRegistrationError(nullptr, "the built-in components' folder " + dir.string() +
+                                                 " holds no component library");
+  }
+  std::sort(files.begin(), files.end());
+  for (const auto& file : files) {
+    try {
+      LoadComponentLibrary(file, true);
+    } catch (const InputError& e) {
+      detail::RecordRegistrationError(nullptr, std::string("built-in component ") + e.what());
+    }
+  }
+}
+
+namespace detail {
+void EnsureBuiltinComponents() { LoadBuiltinComponents(); }
+}  // namespace detail
+
+void LoadPlugin(const std::string& path) {
+  std::lock_guard<std::recursive_mutex> lock(g_mutex);
+  // Built-ins first, so that a plugin's names are checked against theirs.
+  LoadBuiltinComponents();
+  LoadComponentLibrary(path, false);
+}
+
 void LoadPluginsFromEnvironment() {
   const char* value = std::getenv(kPluginPathVariable);
   if (value == nullptr) return;
@@ -179,7 +242,7 @@ void LoadPluginsFromEnvironment() {
 }
 
 std::vector<std::string> LoadedPlugins() {
-  std::lock_guard<std::mutex> lock(g_mutex);
+  std::lock_guard<std::recursive_mutex> lock(g_mutex);
   return Loaded();
 }
 

@@ -16,12 +16,19 @@ inline constexpr const char* kPluginPathVariable = "COUNTERPOISE_PLUGIN_PATH";
 /// plugin leaves nothing behind. Loading the same file twice is a no-op.
 void LoadPlugin(const std::string& path);
 
+/// Loads the built-in plants, estimators and controllers: every *.so of BuiltinComponentDir()
+/// (core/framework/install_layout.h), with the same checks as a plugin, their entries' origin
+/// "built-in". Runs once, the first time a registry is asked for or a plugin is loaded; a library
+/// of that folder already linked into the program registered when it was loaded and is not opened
+/// again. A failure is a bug of the installation, listed by detail::BuiltinRegistrationErrors().
+void LoadBuiltinComponents();
+
 /// Loads every *.so in the folders of COUNTERPOISE_PLUGIN_PATH, in name order. Throws InputError
 /// naming the variable and the entry when an entry does not exist, is not a directory, or cannot be
 /// read (with the system's reason).
 void LoadPluginsFromEnvironment();
 
-/// Files loaded so far, in order.
+/// Plugin files loaded so far, in order (the built-in components are not listed).
 std::vector<std::string> LoadedPlugins();
 
 }  // namespace counterpoise

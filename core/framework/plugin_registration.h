@@ -5,6 +5,11 @@
 #include <string>
 #include <vector>
 
+namespace counterpoise {
+template <class Interface>
+class Registry;
+}  // namespace counterpoise
+
 namespace counterpoise::detail {
 
 struct PendingRegistration {
@@ -16,6 +21,7 @@ struct PendingRegistration {
 /// Registrations and errors collected while one plugin file is being loaded.
 struct PluginLoadContext {
   std::string path;
+  std::string origin;  ///< what its entries' origin says: the path, or "built-in"
   std::vector<PendingRegistration> pending;
   std::vector<std::string> errors;
 };
@@ -28,5 +34,12 @@ void SetCurrentPluginLoad(PluginLoadContext* context);
 /// list that BuiltinRegistrationErrors() returns (a built-in error is a bug in Counterpoise).
 void RecordRegistrationError(PluginLoadContext* context, const std::string& message);
 const std::vector<std::string>& BuiltinRegistrationErrors();
+
+/// Loads the built-in component libraries once (LoadBuiltinComponents); a no-op while they load.
+void EnsureBuiltinComponents();
+
+/// The registry without the built-ins' loading: what registrations write into.
+template <class Interface>
+::counterpoise::Registry<Interface>& RegistryStorage();
 
 }  // namespace counterpoise::detail

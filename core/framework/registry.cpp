@@ -1,6 +1,7 @@
 #include "core/framework/registry.h"
 
 #include <algorithm>
+#include <cstring>
 
 #include "core/framework/plugin_registration.h"
 
@@ -40,20 +41,31 @@ void Registry<Interface>::Add(ComponentEntry<Interface> entry) {
   entries_.push_back(std::move(entry));
 }
 
+namespace detail {
+
+template <class Interface>
+Registry<Interface>& RegistryStorage() {
+  static Registry<Interface> registry;
+  return registry;
+}
+
+}  // namespace detail
+
+// The registries as everyone else sees them: with the built-in components loaded.
 template <>
 Registry<Plant>& GetRegistry<Plant>() {
-  static Registry<Plant> registry;
-  return registry;
+  detail::EnsureBuiltinComponents();
+  return detail::RegistryStorage<Plant>();
 }
 template <>
 Registry<PayloadEstimator>& GetRegistry<PayloadEstimator>() {
-  static Registry<PayloadEstimator> registry;
-  return registry;
+  detail::EnsureBuiltinComponents();
+  return detail::RegistryStorage<PayloadEstimator>();
 }
 template <>
 Registry<BalanceController>& GetRegistry<BalanceController>() {
-  static Registry<BalanceController> registry;
-  return registry;
+  detail::EnsureBuiltinComponents();
+  return detail::RegistryStorage<BalanceController>();
 }
 
 template <class Interface>
@@ -79,41 +91,78 @@ std::unique_ptr<Interface> CreateComponent(const ComponentEntry<Interface>& entr
 
 namespace detail {
 
+std::string AbiMismatch(const AbiSize* sizes, std::size_t size_count) {
+  std::string found;
+  for (std::size_t i = 0; i < kAbiTypeCount; ++i) {
+    const AbiSize& ours = kAbiTypes[i];
+    const AbiSize* theirs = nullptr;
+    for (std::size_t j = 0; j < size_count && theirs == nullptr; ++j) {
+      if (std::strcmp(sizes[j].name, ours.name) == 0) theirs = &sizes[j];
+    }
+    std::string difference;
+    if (theirs == nullptr) {
+      difference = "no size of " + std::string(ours.name) + ", this Counterpoise has sizeof(" + ours.name +
+                   ") = " + std::to_string(ours.size);
+    } else if (theirs->size != ours.size) {
+      difference = "sizeof(" + std::string(ours.name) + ") = " + std::to_string(theirs->size) +
+                   ", this Counterpoise has " + std::to_string(ours.size);
+    }
+    if (!difference.empty()) found += (found.empty() ? "" : "; ") + difference;
+  }
+  for (std::size_t j = 0; j < size_count; ++j) {
+    bool known = false;
+    for (std::size_t i = 0; i < kAbiTypeCount && !known; ++i) known = std::strcmp(sizes[j].name, kAbiTypes[i].name) == 0;
+    if (!known) found += (found.empty() ? "" : "; ") + std::string("a structure ") + sizes[j].name + " this Counterpoise does not have";
+  }
+  if (found.empty()) return "";
+  return "it was built against headers of another layout (" + found +
+         "): rebuild it against this Counterpoise";
+}
+
 template <class Interface>
-void RegisterComponent(int api_version, ComponentEntry<Interface> entry) {
+void RegisterComponent(int api_version, const AbiSize* sizes, std::size_t size_count,
+                       ComponentEntry<Interface> entry) {
   PluginLoadContext* loading = CurrentPluginLoad();
+  // Never touch `entry` unless both checks pass: its layout may not be ours.
   if (api_version != kPluginApiVersion) {
-    // Never touch `entry` beyond this point: its layout may not be ours.
     RecordRegistrationError(loading, "it was built against plugin API version " +
                                          std::to_string(api_version) +
                                          ", this Counterpoise has API version " +
                                          std::to_string(kPluginApiVersion));
     return;
   }
+  if (const std::string mismatch = AbiMismatch(sizes, size_count); !mismatch.empty()) {
+    RecordRegistrationError(loading, mismatch);
+    return;
+  }
   if (loading == nullptr) {
+    // A component library linked into the program (a test reaching its internals), or the
+    // framework's own registrations: registered at once.
     entry.origin = "built-in";
     try {
-      GetRegistry<Interface>().Add(std::move(entry));
+      RegistryStorage<Interface>().Add(std::move(entry));
     } catch (const InputError& e) {
       RecordRegistrationError(nullptr, e.what());
     }
     return;
   }
-  entry.origin = loading->path;
+  entry.origin = loading->origin;
   auto shared = std::make_shared<ComponentEntry<Interface>>(std::move(entry));
   PendingRegistration pending;
   pending.description = std::string(ComponentTraits<Interface>::kKind) + " type '" + shared->name + "'";
   pending.conflict = [shared]() -> std::string {
-    const auto* existing = GetRegistry<Interface>().Find(shared->name);
+    const auto* existing = RegistryStorage<Interface>().Find(shared->name);
     return existing ? existing->origin : std::string();
   };
-  pending.commit = [shared] { GetRegistry<Interface>().Add(*shared); };
+  pending.commit = [shared] { RegistryStorage<Interface>().Add(*shared); };
   loading->pending.push_back(std::move(pending));
 }
 
-template void RegisterComponent<Plant>(int, ComponentEntry<Plant>);
-template void RegisterComponent<PayloadEstimator>(int, ComponentEntry<PayloadEstimator>);
-template void RegisterComponent<BalanceController>(int, ComponentEntry<BalanceController>);
+template void RegisterComponent<Plant>(int, const AbiSize*, std::size_t, ComponentEntry<Plant>);
+template void RegisterComponent<PayloadEstimator>(int, const AbiSize*, std::size_t,
+                                                  ComponentEntry<PayloadEstimator>);
+template void RegisterComponent<BalanceController>(int, const AbiSize*, std::size_t,
+                                                   ComponentEntry<BalanceController>);
 
 }  // namespace detail
 

@@ -8,9 +8,12 @@
 // `(const Config&)` or `(const Config&, const BuildContext&)`. Built into the framework, the line
 // registers at load time; compiled into a plugin (the CMake helper defines COUNTERPOISE_PLUGIN),
 // the same line also exports the plugin API version that the loader checks before accepting it.
+// Each registration also carries the sizes of the structures it was compiled with (kAbiTypes),
+// which the framework compares with its own before it touches the entry.
 #pragma once
 
 #include <any>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <string>
@@ -23,8 +26,9 @@
 #include "core/framework/plant.h"
 
 /// Version of the plugin ABI: bump on any change to the interfaces or the registry's structures.
+/// (A changed size of a structure is caught without it: see AbiSize below.)
 #ifndef COUNTERPOISE_PLUGIN_API_VERSION
-#define COUNTERPOISE_PLUGIN_API_VERSION 2
+#define COUNTERPOISE_PLUGIN_API_VERSION 3
 #endif
 
 namespace counterpoise {
@@ -93,12 +97,42 @@ template <class Interface>
 std::unique_ptr<Interface> CreateComponent(const ComponentEntry<Interface>& entry,
                                            const std::any& config, const BuildContext& context);
 
+/// The size of one structure that crosses the plugin boundary, as one side was compiled.
+struct AbiSize {
+  const char* name;
+  std::size_t size;
+};
+
+/// Every structure a plugin and the framework exchange, by value or by reference. The sizes catch
+/// a plugin compiled against headers of another layout (a field added, a type changed) even when
+/// the API version was not bumped, as gz-plugin checks its struct sizes; a change that keeps every
+/// size (a reordered field, a changed virtual function) still needs the version.
+#define COUNTERPOISE_DETAIL_ABI_TYPES(X)                                                          \
+  X(JointState) X(JointCommand) X(Wrench) X(ForceTorqueSample) X(ImuSample) X(Zmp) X(WristSample) \
+  X(PayloadEstimate) X(SensorSnapshot) X(GroundTruth) X(PayloadEventInfo) X(PlantInfo)            \
+  X(PlantStatus) X(PlantSimulation) X(Plant) X(ComponentState) X(EstimatorInput)                  \
+  X(PayloadEstimator) X(ControllerInput) X(BalanceController) X(ConfigSource) X(KeyDoc)           \
+  X(BuildContext) X(ComponentEntry<Plant>) X(ComponentEntry<PayloadEstimator>)                    \
+  X(ComponentEntry<BalanceController>)
+
+#define COUNTERPOISE_DETAIL_ABI_SIZE(T) ::counterpoise::AbiSize{#T, sizeof(::counterpoise::T)},
+/// The sizes as this translation unit sees them: a plugin's registrations send theirs.
+inline constexpr AbiSize kAbiTypes[] = {COUNTERPOISE_DETAIL_ABI_TYPES(COUNTERPOISE_DETAIL_ABI_SIZE)};
+inline constexpr std::size_t kAbiTypeCount = sizeof(kAbiTypes) / sizeof(kAbiTypes[0]);
+#undef COUNTERPOISE_DETAIL_ABI_SIZE
+
 namespace detail {
 
-/// Called by the registration line. `api_version` comes first and is checked before `entry` is
-/// touched, so a plugin built against another layout is refused, not misread.
+/// Called by the registration line. `api_version` comes first, then the sizes the caller was
+/// compiled with; both are checked before `entry` is touched, so a plugin built against another
+/// layout is refused, not misread.
 template <class Interface>
-void RegisterComponent(int api_version, ComponentEntry<Interface> entry);
+void RegisterComponent(int api_version, const AbiSize* sizes, std::size_t size_count,
+                       ComponentEntry<Interface> entry);
+
+/// Why the sizes a plugin was compiled with differ from the framework's ("it was built with
+/// sizeof(BuildContext) = 24, this Counterpoise has 16"), or empty when they agree.
+std::string AbiMismatch(const AbiSize* sizes, std::size_t size_count);
 
 template <class Interface, class Component>
 ComponentEntry<Interface> MakeEntry(const char* name, const char* description) {
@@ -131,7 +165,7 @@ struct Registrar {
   static_assert(std::is_base_of_v<Interface, Component>,
                 "a registered component must derive from its interface");
   Registrar(const char* name, const char* description) {
-    RegisterComponent<Interface>(COUNTERPOISE_PLUGIN_API_VERSION,
+    RegisterComponent<Interface>(COUNTERPOISE_PLUGIN_API_VERSION, kAbiTypes, kAbiTypeCount,
                                  MakeEntry<Interface, Component>(name, description));
   }
 };

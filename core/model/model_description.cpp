@@ -8,21 +8,19 @@
 #include <set>
 
 #include "core/framework/errors.h"
-
-#ifndef COUNTERPOISE_MODEL_DIR
-#error "COUNTERPOISE_MODEL_DIR must name the folder of the built-in models"
-#endif
+#include "core/framework/install_layout.h"
 
 namespace counterpoise {
 
 namespace fs = std::filesystem;
 
 std::string BuiltinModelDir() {
-  // An installed tree moves the models away from the source folder compiled in.
+  // COUNTERPOISE_MODEL_DIR points at another folder of models; without it, the installed (or
+  // built) tree's own.
   if (const char* dir = std::getenv("COUNTERPOISE_MODEL_DIR"); dir != nullptr && *dir != '\0') {
     return dir;
   }
-  return COUNTERPOISE_MODEL_DIR;
+  return (DataDir() / "models").string();
 }
 
 bool MatchesGlob(const std::string& pattern, const std::string& text) {

@@ -4,10 +4,10 @@
 #   tests/benchmarks/sweep_benchmark.sh build/release
 function(counterpoise_benchmark name)
   add_executable(${name} ${name}.cpp)
-  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
   target_compile_options(${name} PRIVATE ${COUNTERPOISE_WARNINGS})
-  target_compile_definitions(${name} PRIVATE COUNTERPOISE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_link_libraries(${name} PRIVATE counterpoise benchmark::benchmark ${ARGN})
+  target_compile_definitions(${name} PRIVATE COUNTERPOISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE counterpoise::experiment benchmark::benchmark ${ARGN})
 endfunction()
 
 counterpoise_benchmark(control_tick_benchmark yaml-cpp)

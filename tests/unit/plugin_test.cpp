@@ -9,6 +9,8 @@
 
 #include <filesystem>
 
+#include "core/framework/install_layout.h"
+#include "core/framework/plugin_registration.h"
 #include "core/framework/registry.h"
 #include "test_util.h"
 
@@ -86,8 +88,38 @@ TEST(PluginLoader, NotACounterpoisePlugin) {
 
 TEST(PluginLoader, WrongApiVersionSaysBothVersions) {
   EXPECT_THAT(LoadError(Plugin("wrong_version_plugin")),
-              ContainsRegex(R"(wrong_version_plugin\.so refused: it was built against plugin API version 999, this Counterpoise has API version 2)"));
+              ContainsRegex(R"(wrong_version_plugin\.so refused: it was built against plugin API version 999, this Counterpoise has API version 3)"));
   EXPECT_EQ(GetRegistry<PayloadEstimator>().Find("test_other_version"), nullptr);
+}
+
+// The sizes of the structures a plugin was compiled with are checked, not only the version.
+TEST(PluginLoader, OtherStructureLayoutIsRefusedNamingTheStructure) {
+  const std::string bigger = std::to_string(sizeof(BuildContext) + sizeof(void*));
+  EXPECT_THAT(LoadError(Plugin("wrong_layout_plugin")),
+              HasSubstr("wrong_layout_plugin.so refused: it was built against headers of another layout "
+                        "(sizeof(BuildContext) = " + bigger + ", this Counterpoise has " +
+                        std::to_string(sizeof(BuildContext)) + "): rebuild it against this Counterpoise"));
+  EXPECT_EQ(GetRegistry<PayloadEstimator>().Find("test_other_layout"), nullptr);
+}
+
+// The built-ins come from the component folder beside the framework library, through the same
+// loader; the plants' library, which this test program links directly, is registered once.
+TEST(PluginLoader, BuiltinComponentsAreLoadedFromBesideTheFramework) {
+  EXPECT_THAT(detail::BuiltinRegistrationErrors(), ::testing::IsEmpty());
+  for (const char* name : {"simbody_humanoid", "pendulum"}) {
+    const auto* entry = GetRegistry<Plant>().Find(name);
+    ASSERT_NE(entry, nullptr) << name;
+    EXPECT_EQ(entry->origin, "built-in");
+  }
+  EXPECT_EQ(GetRegistry<PayloadEstimator>().Find("ceres_inertial")->origin, "built-in");
+  EXPECT_EQ(GetRegistry<BalanceController>().Find("com_zmp")->origin, "built-in");
+  EXPECT_TRUE(std::filesystem::is_regular_file(BuiltinComponentDir() / "counterpoise_plants.so"));
+  for (const auto& file : LoadedPlugins()) {
+    EXPECT_NE(std::filesystem::path(file).parent_path(), BuiltinComponentDir()) << file;
+  }
+  // A built-in library named as a plugin is already loaded: nothing happens.
+  EXPECT_NO_THROW(LoadPlugin((BuiltinComponentDir() / "counterpoise_plants.so").string()));
+  EXPECT_NO_THROW(LoadPlugin((BuiltinComponentDir() / "counterpoise_estimators.so").string()));
 }
 
 TEST(PluginLoader, DuplicateNameIsRefused) {

@@ -1,0 +1,36 @@
+# The framework layers and the command line neither link nor contain Simbody, Ceres or SUNDIALS:
+# `ldd` lists none of their libraries, and `nm -D` none of their symbols, defined or needed.
+#
+# cmake "-DFILES=libcounterpoise_core.so;..." -P no_simulator_test.cmake
+if(NOT FILES)
+  message(FATAL_ERROR "no_simulator_test.cmake: -DFILES=<files> is required")
+endif()
+# Library names and symbol patterns: Simbody (SimTK, libSimTK*, libsimbody), Ceres (ceres::,
+# mangled N5ceres), SUNDIALS (CVode*, N_V*, SUNLinSol*, SUNMatrix*, libsundials_*).
+set(library_pattern "[Ss]im[Tt][Kk]|simbody|ceres|sundials")
+set(symbol_pattern "SimTK|ceres|CVode|N_V[A-Z]|SUNLinSol|SUNMat|SUNContext|sundials")
+foreach(file ${FILES})
+  execute_process(COMMAND ldd ${file} RESULT_VARIABLE rc OUTPUT_VARIABLE linked ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "ldd ${file} failed (exit ${rc}): ${err}")
+  endif()
+  string(REGEX MATCHALL "[^\n]*(${library_pattern})[^\n]*" found "${linked}")
+  if(found)
+    message(FATAL_ERROR "${file} links a simulator library:\n${found}")
+  endif()
+  execute_process(COMMAND nm -D -C ${file} RESULT_VARIABLE rc OUTPUT_VARIABLE symbols ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "nm -D ${file} failed (exit ${rc}): ${err}")
+  endif()
+  string(LENGTH "${symbols}" length)
+  if(length LESS 100)
+    message(FATAL_ERROR "nm -D ${file} listed almost nothing: the check would prove nothing\n${symbols}")
+  endif()
+  string(REGEX MATCHALL "[^\n]*(${symbol_pattern})[^\n]*" found "${symbols}")
+  if(found)
+    list(LENGTH found count)
+    list(SUBLIST found 0 5 first)
+    message(FATAL_ERROR "${file} has ${count} simulator symbols, e.g.:\n${first}")
+  endif()
+  message(STATUS "${file}: no Simbody, Ceres or SUNDIALS")
+endforeach()
