@@ -7,6 +7,7 @@ configure_file(framework/build_info.h.in ${PROJECT_BINARY_DIR}/generated/core/fr
 counterpoise_add_layer(counterpoise_core core
   framework/config.cpp
   framework/install_layout.cpp
+  framework/key_path.cpp
   framework/plugin_loader.cpp
   framework/random.cpp
   framework/registry.cpp)

@@ -23,7 +23,7 @@ class NoneEstimator final : public PayloadEstimator {
   }
 };
 
-COUNTERPOISE_REGISTER_ESTIMATOR(NoneEstimator, "none", "no estimate: the hand is taken to hold nothing");
+COUNTERPOISE_REGISTER_DEFAULT_ESTIMATOR(NoneEstimator, "none", "no estimate: the hand is taken to hold nothing");
 
 }  // namespace
 }  // namespace counterpoise

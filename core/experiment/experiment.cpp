@@ -26,11 +26,13 @@ struct TopLevel {
   }
 };
 
+// `optional`: a missing section selects the kind's default component, if one is registered as such.
 template <class Interface>
 ComponentChoice<Interface> ReadComponent(const ConfigSource& source, const YAML::Node& root,
-                                         const std::string& key, const char* default_type,
-                                         YAML::Node* resolved) {
+                                         const std::string& key, bool optional, YAML::Node* resolved) {
   const Registry<Interface>& registry = GetRegistry<Interface>();
+  const auto* fallback = optional ? registry.Default() : nullptr;
+  const char* default_type = fallback != nullptr ? fallback->name.c_str() : nullptr;
   const std::vector<std::string> names = registry.Names();
   YAML::Node section = Lookup(root, key);
   ConfigReader reader(source, section, key);  // checks it is a map
@@ -105,9 +107,9 @@ ExperimentConfig ReadExperiment(const YAML::Node& root, const ConfigSource& sour
   }
 
   YAML::Node resolved = WriteConfig(top);
-  config.plant = ReadComponent<Plant>(source, root, "plant", nullptr, &resolved);
-  config.estimator = ReadComponent<PayloadEstimator>(source, root, "estimator", "none", &resolved);
-  config.controller = ReadComponent<BalanceController>(source, root, "controller", nullptr, &resolved);
+  config.plant = ReadComponent<Plant>(source, root, "plant", false, &resolved);
+  config.estimator = ReadComponent<PayloadEstimator>(source, root, "estimator", true, &resolved);
+  config.controller = ReadComponent<BalanceController>(source, root, "controller", false, &resolved);
   config.resolved = resolved;
   return config;
 }

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/framework/key_path.h"
+
 namespace counterpoise {
 
 namespace detail {
@@ -237,15 +239,11 @@ std::pair<std::string, std::string> ParseOverride(const std::string& argument) {
                      std::string(eq == 0 ? " key" : ""));
   }
   const std::string key = argument.substr(0, eq);
-  for (std::size_t start = 0;;) {
-    const auto dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (part.empty()) {
-      throw InputError("--set " + argument + ": expected a dotted key path such as "
-                       "estimator.type, found an empty part in '" + key + "'");
-    }
-    if (dot == std::string::npos) break;
-    start = dot + 1;
+  try {
+    ParseKeyPath(key);
+  } catch (const KeyPathError& e) {
+    throw InputError("--set " + argument + ": expected a dotted key path such as estimator.type or "
+                     "plant.simbody_humanoid.payloads[0].mass, found " + e.what());
   }
   return {key, argument.substr(eq + 1)};
 }
@@ -258,30 +256,11 @@ void ApplyOverride(YAML::Node& root, const std::string& key_path, const std::str
     throw InputError("--set " + key_path + "=" + value_text + ": the value is not valid YAML: " +
                      e.msg);
   }
-  if (!root.IsDefined() || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-  YAML::Node current;
-  current.reset(root);
-  std::size_t start = 0;
-  std::string walked;
-  while (true) {
-    const auto dot = key_path.find('.', start);
-    const std::string part = key_path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!current.IsMap()) {
-      throw InputError("--set " + key_path + "=" + value_text + ": '" + walked +
-                       "' is not a map, so it has no key '" + part + "'");
-    }
-    walked += (walked.empty() ? "" : ".") + part;
-    if (dot == std::string::npos) {
-      current[part] = value;
-      return;
-    }
-    YAML::Node next = current[part];
-    if (!next.IsDefined() || next.IsNull()) {
-      current[part] = YAML::Node(YAML::NodeType::Map);
-      next.reset(current[part]);
-    }
-    current.reset(next);
-    start = dot + 1;
+  // The same key paths as a sweep's (core/framework/key_path.h), list items included.
+  try {
+    SetAtKeyPath(root, ParseKeyPath(key_path), value, MapValue::kReplace);
+  } catch (const KeyPathError& e) {
+    throw InputError("--set " + key_path + "=" + value_text + ": " + e.what());
   }
 }
 

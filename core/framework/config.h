@@ -237,8 +237,10 @@ std::vector<KeyDoc> ListConfigKeys() {
   return lister.keys();
 }
 
-/// Sets `key_path` (dotted) in `root` to the YAML value `value_text`, creating maps on the way.
-/// Throws InputError when the text is not YAML or the path runs through a non-map.
+/// Sets `key_path` in `root` to the YAML value `value_text`, creating maps on the way; the key
+/// path is a sweep's (core/framework/key_path.h), so `payloads[0].mass` sets a list item's key.
+/// Throws InputError when the text is not YAML, or the path runs through a non-map or names a
+/// list item that does not exist.
 void ApplyOverride(YAML::Node& root, const std::string& key_path, const std::string& value_text);
 
 /// Parses "key.path=value" as given to --set; throws InputError on a malformed argument.

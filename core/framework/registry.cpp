@@ -16,6 +16,14 @@ const ComponentEntry<Interface>* Registry<Interface>::Find(const std::string& na
 }
 
 template <class Interface>
+const ComponentEntry<Interface>* Registry<Interface>::Default() const {
+  for (const auto& entry : entries_) {
+    if (entry.is_default) return &entry;
+  }
+  return nullptr;
+}
+
+template <class Interface>
 const ComponentEntry<Interface>& Registry<Interface>::Get(const std::string& name) const {
   if (const auto* entry = Find(name)) return *entry;
   std::string known;
@@ -37,6 +45,11 @@ void Registry<Interface>::Add(ComponentEntry<Interface> entry) {
   if (const auto* existing = Find(entry.name)) {
     throw InputError(std::string(ComponentTraits<Interface>::kKind) + " type '" + entry.name +
                      "' is already registered by " + existing->origin);
+  }
+  if (const auto* other = Default(); other != nullptr && entry.is_default) {
+    throw InputError(std::string(ComponentTraits<Interface>::kKind) + " type '" + entry.name +
+                     "' is registered as the default, but '" + other->name + "' (" + other->origin +
+                     ") already is");
   }
   entries_.push_back(std::move(entry));
 }

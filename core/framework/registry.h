@@ -59,6 +59,8 @@ struct ComponentEntry {
   std::string name;
   std::string description;
   std::string origin;  ///< "built-in", or the plugin file it came from
+  /// Used when an experiment names no component of this kind (at most one per kind).
+  bool is_default = false;
   std::function<std::any(const ConfigSource&, const YAML::Node&, const std::string&)> read_config;
   std::function<YAML::Node(const std::any&)> write_config;
   std::function<std::vector<KeyDoc>()> list_keys;
@@ -70,6 +72,8 @@ template <class Interface>
 class Registry {
  public:
   const ComponentEntry<Interface>* Find(const std::string& name) const;
+  /// The entry registered as the default of its kind, or null.
+  const ComponentEntry<Interface>* Default() const;
   /// Throws InputError naming the kind, the name and the registered alternatives.
   const ComponentEntry<Interface>& Get(const std::string& name) const;
   std::vector<std::string> Names() const;
@@ -135,11 +139,12 @@ void RegisterComponent(int api_version, const AbiSize* sizes, std::size_t size_c
 std::string AbiMismatch(const AbiSize* sizes, std::size_t size_count);
 
 template <class Interface, class Component>
-ComponentEntry<Interface> MakeEntry(const char* name, const char* description) {
+ComponentEntry<Interface> MakeEntry(const char* name, const char* description, bool is_default = false) {
   using Config = typename Component::Config;
   ComponentEntry<Interface> entry;
   entry.name = name;
   entry.description = description;
+  entry.is_default = is_default;
   entry.read_config = [](const ConfigSource& source, const YAML::Node& node,
                          const std::string& path) -> std::any {
     return ReadConfig<Config>(source, node, path);
@@ -164,9 +169,9 @@ template <class Interface, class Component>
 struct Registrar {
   static_assert(std::is_base_of_v<Interface, Component>,
                 "a registered component must derive from its interface");
-  Registrar(const char* name, const char* description) {
+  Registrar(const char* name, const char* description, bool is_default = false) {
     RegisterComponent<Interface>(COUNTERPOISE_PLUGIN_API_VERSION, kAbiTypes, kAbiTypeCount,
-                                 MakeEntry<Interface, Component>(name, description));
+                                 MakeEntry<Interface, Component>(name, description, is_default));
   }
 };
 
@@ -175,9 +180,9 @@ struct Registrar {
 
 #define COUNTERPOISE_DETAIL_CONCAT2(a, b) a##b
 #define COUNTERPOISE_DETAIL_CONCAT(a, b) COUNTERPOISE_DETAIL_CONCAT2(a, b)
-#define COUNTERPOISE_DETAIL_REGISTER(Interface, Class, name, description)      \
+#define COUNTERPOISE_DETAIL_REGISTER(Interface, Class, ...)                    \
   static const ::counterpoise::detail::Registrar<Interface, Class>             \
-      COUNTERPOISE_DETAIL_CONCAT(counterpoise_registrar_, __LINE__)(name, description)
+      COUNTERPOISE_DETAIL_CONCAT(counterpoise_registrar_, __LINE__)(__VA_ARGS__)
 
 #define COUNTERPOISE_REGISTER_PLANT(Class, name, description) \
   COUNTERPOISE_DETAIL_REGISTER(::counterpoise::Plant, Class, name, description)
@@ -185,6 +190,9 @@ struct Registrar {
   COUNTERPOISE_DETAIL_REGISTER(::counterpoise::PayloadEstimator, Class, name, description)
 #define COUNTERPOISE_REGISTER_CONTROLLER(Class, name, description) \
   COUNTERPOISE_DETAIL_REGISTER(::counterpoise::BalanceController, Class, name, description)
+/// The estimator an experiment without an `estimator:` section runs (the framework names none).
+#define COUNTERPOISE_REGISTER_DEFAULT_ESTIMATOR(Class, name, description) \
+  COUNTERPOISE_DETAIL_REGISTER(::counterpoise::PayloadEstimator, Class, name, description, true)
 
 #ifdef COUNTERPOISE_PLUGIN
 // Every translation unit of a plugin carries this weak definition; the linker keeps one.

@@ -13,6 +13,7 @@
 
 #include "core/framework/config.h"
 #include "core/framework/errors.h"
+#include "core/framework/key_path.h"
 #include "core/experiment/experiment.h"
 #include "core/framework/registry.h"
 
@@ -23,17 +24,6 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopLevelKeys = {"base", "description", "exclude", "grid",    "seeds",
                                                 "set",  "time_limit",  "variants", "zip"};
-
-// One step of a key path: a map key, then any list indices ("payloads[0]").
-struct PathStep {
-  std::string key;
-  std::vector<std::size_t> indices;
-};
-
-struct KeyPath {
-  std::string text;
-  std::vector<PathStep> steps;
-};
 
 // A key path and the value the sweep gives it.
 struct SetKey {
@@ -92,36 +82,17 @@ class SweepReader {
     return items;
   }
 
+  // The key path of a sweep key, parsed as `--set` parses one (core/framework/key_path.h).
   KeyPath ParseKeyPath(const YAML::Node& key_node, const std::string& section) const {
-    KeyPath path;
-    path.text = key_node.IsScalar() ? key_node.Scalar() : std::string();
     const std::string expected =
         "a key path of the base experiment such as estimator.type or plant.simbody_humanoid.payloads[0].mass";
-    if (!key_node.IsScalar() || path.text.empty()) Fail(key_node, section, expected, detail::DescribeNode(key_node));
-    std::size_t start = 0;
-    while (start <= path.text.size()) {
-      const auto dot = path.text.find('.', start);
-      std::string part = path.text.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-      start = dot == std::string::npos ? path.text.size() + 1 : dot + 1;
-      PathStep step;
-      const auto bracket = part.find('[');
-      step.key = part.substr(0, bracket);
-      bool ok = !step.key.empty() && step.key.find(']') == std::string::npos;
-      for (std::size_t at = bracket; ok && at != std::string::npos && at < part.size();) {
-        const auto close = part.find(']', at);
-        if (part[at] != '[' || close == std::string::npos || close == at + 1) {
-          ok = false;
-          break;
-        }
-        const std::string digits = part.substr(at + 1, close - at - 1);
-        ok = digits.find_first_not_of("0123456789") == std::string::npos;
-        if (ok) step.indices.push_back(std::stoul(digits));
-        at = close + 1;
-      }
-      if (!ok) Fail(key_node, section + "." + path.text, expected, "'" + part + "' in it");
-      path.steps.push_back(std::move(step));
+    const std::string text = key_node.IsScalar() ? key_node.Scalar() : std::string();
+    if (!key_node.IsScalar() || text.empty()) Fail(key_node, section, expected, detail::DescribeNode(key_node));
+    try {
+      return counterpoise::ParseKeyPath(text);
+    } catch (const KeyPathError& e) {
+      Fail(key_node, section + "." + text, expected, e.what());
     }
-    return path;
   }
 
   const std::string& file() const { return file_; }
@@ -141,71 +112,14 @@ std::string LabelOf(const YAML::Node& value) {
 
 // Sets `path` in `root` to a copy of `value`; a map value is merged into a map already there, so
 // that a value may set several keys of a section and keep the rest of the base's. Throws
-// InputError (with `where`) when the path runs through something that is not a map or a list
-// element that does not exist. Key paths of maps it had to create go into `created`, so that an
-// error about them (a misspelt key) points at the sweep file too.
+// InputError (with `where`) when the path cannot be set. Key paths of maps it had to create go
+// into `created`, so that an error about them (a misspelt key) points at the sweep file too.
 void ApplyValue(YAML::Node& root, const KeyPath& path, const YAML::Node& value, const std::string& where,
                 std::vector<std::string>* created) {
-  auto fail = [&](const std::string& walked, const std::string& what) {
-    throw InputError(where + ": " + path.text + ": " + (walked.empty() ? "the experiment" : "'" + walked + "'") +
-                     " " + what);
-  };
-  YAML::Node current;
-  current.reset(root);
-  std::string walked;
-  for (std::size_t s = 0; s < path.steps.size(); ++s) {
-    const PathStep& step = path.steps[s];
-    const bool last = s + 1 == path.steps.size();
-    if (!current.IsMap()) fail(walked, "is not a map, so it has no key '" + step.key + "'");
-    walked += (walked.empty() ? "" : ".") + step.key;
-    YAML::Node next = Lookup(current, step.key);
-    if (step.indices.empty() && last) {
-      std::function<void(YAML::Node&, const YAML::Node&)> merge = [&](YAML::Node& target, const YAML::Node& v) {
-        for (const auto& item : v) {
-          const std::string k = item.first.Scalar();
-          YAML::Node existing = Lookup(target, k);
-          if (existing.IsDefined() && existing.IsMap() && item.second.IsMap()) {
-            merge(existing, item.second);
-          } else {
-            target[k] = YAML::Clone(item.second);
-          }
-        }
-      };
-      if (next.IsDefined() && next.IsMap() && value.IsMap()) {
-        merge(next, value);
-      } else {
-        if (!next.IsDefined()) created->push_back(walked);
-        current[step.key] = YAML::Clone(value);
-      }
-      return;
-    }
-    if (!next.IsDefined() || next.IsNull()) {
-      if (!step.indices.empty()) fail(walked, "is not in the experiment, so it has no list items");
-      current[step.key] = YAML::Node(YAML::NodeType::Map);
-      next.reset(Lookup(current, step.key));
-      created->push_back(walked);
-    }
-    for (std::size_t i = 0; i < step.indices.size(); ++i) {
-      const std::size_t index = step.indices[i];
-      if (!next.IsSequence() || index >= next.size()) {
-        fail(walked, next.IsSequence() ? "has " + std::to_string(next.size()) + " items, so no item [" +
-                                             std::to_string(index) + "]"
-                                       : "is not a list, so it has no item [" + std::to_string(index) + "]");
-      }
-      walked += "[" + std::to_string(index) + "]";
-      if (last && i + 1 == step.indices.size()) {
-        YAML::Node element = next[index];
-        if (element.IsMap() && value.IsMap()) {
-          for (const auto& item : value) element[item.first.Scalar()] = YAML::Clone(item.second);
-        } else {
-          next[index] = YAML::Clone(value);
-        }
-        return;
-      }
-      YAML::Node element = next[index];
-      next.reset(element);
-    }
-    current.reset(next);
+  try {
+    SetAtKeyPath(root, path, value, MapValue::kMerge, created);
+  } catch (const KeyPathError& e) {
+    throw InputError(where + ": " + path.text + ": " + e.what());
   }
 }
 

@@ -138,6 +138,14 @@ if(com_x LESS -0.001 OR com_x GREATER 0.001 OR com_z LESS 0.499 OR com_z GREATER
 endif()
 message(STATUS "plant and controller plugins loaded from the install: mass centre at x = ${com_x}, z = ${com_z} m")
 
+# The conformance suite, added to the plugin's own ctest by counterpoise_add_estimator_conformance.
+execute_process(COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${WORK_DIR}/rls --output-on-failure
+  RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0 OR NOT out MATCHES "rls_estimator.conformance")
+  message(FATAL_ERROR "the rls plugin's own conformance test failed (exit ${rc}):\n${out}\n${err}")
+endif()
+message(STATUS "the rls plugin's conformance test passed in its own ctest")
+
 # The same plugin built against another API version is refused, with both versions named.
 run_checked(${CMAKE_COMMAND} -S ${SOURCE_DIR}/estimators/examples/rls -B ${WORK_DIR}/rls_v999
   -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-DCOUNTERPOISE_PLUGIN_API_VERSION=999)

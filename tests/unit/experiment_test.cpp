@@ -73,6 +73,32 @@ TEST(Experiment, TopLevelTypesAndRanges) {
   EXPECT_THAT(LoadError(bad), HasSubstr("seed: expected a non-negative integer, found '-1'"));
 }
 
+// `--set` addresses list items as a sweep does: one key path syntax, one implementation.
+TEST(Experiment, OverridesReachIntoListItemsAsInASweep) {
+  const auto dir = testing::FreshDir("cfg");
+  testing::WriteText(dir / "exp.yaml", R"(plant:
+  type: simbody_humanoid
+  simbody_humanoid:
+    payloads: [{time: 1.0, name: object, mass: 2.0, action: load, duration: 0}]
+controller: {type: hold_posture}
+)");
+  const ExperimentConfig c =
+      LoadExperiment((dir / "exp.yaml").string(), {"plant.simbody_humanoid.payloads[0].mass=0.7"});
+  const YAML::Node payload = c.resolved["plant"]["simbody_humanoid"]["payloads"][0];
+  EXPECT_DOUBLE_EQ(payload["mass"].as<double>(), 0.7);
+  EXPECT_EQ(payload["name"].as<std::string>(), "object");
+  try {
+    LoadExperiment((dir / "exp.yaml").string(), {"plant.simbody_humanoid.payloads[3].mass=0.7"});
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("--set plant.simbody_humanoid.payloads[3].mass=0.7: "
+                                    "'plant.simbody_humanoid.payloads' has 1 items, so no item [3]"));
+  }
+  EXPECT_THAT(LoadError("plant: {type: pendulum}\ncontroller: {type: hold_posture}\n", {"plant.pendulum[x].kp=1"}),
+              HasSubstr("--set plant.pendulum[x].kp=1: expected a dotted key path such as estimator.type or "
+                        "plant.simbody_humanoid.payloads[0].mass, found 'pendulum[x]' in it"));
+}
+
 TEST(Experiment, OverridesSwitchTypesAndAreLocated) {
   const auto dir = testing::FreshDir("ovr");
   testing::WriteText(dir / "exp.yaml", testing::PendulumYaml());
