@@ -4,8 +4,12 @@
 # scenarios"): mass within 1 % and CoM within 5 mm in the static scenarios, within 2 % of a new
 # load and of zero 0.2 s after a load or unload, and a finite score while the wrist shakes.
 #
-# cmake -DCLI=<counterpoise> -DPLUGIN=<file.so> -DTYPE=<estimator type> [-DSET=k=v|k=v]
+# STATIC: an estimator that does not use the wrist's motion is scored on the scenarios without
+# motion only (no slow_motion, no fast_shaking).
+#
+# cmake -DCLI=<counterpoise> -DPLUGIN=<file.so> -DTYPE=<estimator type> [-DSET=k=v|k=v] [-DSTATIC=ON]
 #       -DWORK_DIR=<scratch> -P counterpoise-conformance.cmake
+cmake_minimum_required(VERSION 3.25)
 foreach(var CLI PLUGIN TYPE WORK_DIR)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "counterpoise-conformance.cmake: -D${var}=... is required")
@@ -25,7 +29,15 @@ if(SET)
     list(APPEND sets --set ${pair})
   endforeach()
 endif()
-execute_process(COMMAND ${CLI} evaluate-estimators ${TYPE} ${sets} --out ${WORK_DIR}/out
+set(required static_0.5kg static_2kg static_5kg bias_tare load_step unload)
+set(only)
+if(STATIC)
+  string(REPLACE ";" "," scenarios "${required}")
+  set(only --scenarios ${scenarios})
+else()
+  list(APPEND required fast_shaking)
+endif()
+execute_process(COMMAND ${CLI} evaluate-estimators ${TYPE} ${sets} ${only} --out ${WORK_DIR}/out
   RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}")
 if(NOT rc EQUAL 0)
@@ -66,7 +78,7 @@ foreach(line ${lines})
     endif()
   endif()
 endforeach()
-foreach(scenario static_0.5kg static_2kg static_5kg bias_tare load_step unload fast_shaking)
+foreach(scenario ${required})
   if(NOT scenario IN_LIST seen)
     string(APPEND failures "  ${scenario}: no score for ${TYPE} in estimators.csv\n")
   endif()

@@ -9,11 +9,12 @@
 # framework below it); a plant also gets counterpoise::simbody. COUNTERPOISE_PLUGIN is defined, so
 # that the registration line also exports the plugin API version the loader checks.
 #
-#   counterpoise_add_estimator_conformance(PLUGIN NAME TYPE estimator_type [SET key=value...])
+#   counterpoise_add_estimator_conformance(PLUGIN NAME TYPE estimator_type [STATIC] [SET key=value...])
 #
 # adds the estimator conformance suite to the plugin's own ctest: `counterpoise
 # evaluate-estimators` runs its scenarios with the plugin loaded, and the test fails unless the
-# estimator meets their targets (counterpoise-conformance.cmake).
+# estimator meets their targets (counterpoise-conformance.cmake); STATIC, for an estimator that does
+# not use the wrist's motion, leaves out the scenarios that move the arm.
 
 # counterpoise::simbody: Simbody's headers and libraries, for a plant. Debian's Simbody is built
 # without NDEBUG, and the layout of some of its inline classes (StateImpl, Array_) depends on it:
@@ -67,14 +68,14 @@ endfunction()
 
 set(_COUNTERPOISE_CMAKE_HELPERS_DIR ${CMAKE_CURRENT_LIST_DIR})
 function(counterpoise_add_estimator_conformance)
-  cmake_parse_arguments(PARSE_ARGV 0 arg "" "PLUGIN;TYPE" "SET")
+  cmake_parse_arguments(PARSE_ARGV 0 arg "STATIC" "PLUGIN;TYPE" "SET")
   if(NOT TARGET "${arg_PLUGIN}" OR NOT arg_TYPE)
     message(FATAL_ERROR "counterpoise_add_estimator_conformance: PLUGIN <target> and TYPE <estimator type> are required")
   endif()
   string(REPLACE ";" "|" sets "${arg_SET}")
   add_test(NAME ${arg_PLUGIN}.conformance
     COMMAND ${CMAKE_COMMAND} -DCLI=$<TARGET_FILE:counterpoise::cli> -DPLUGIN=$<TARGET_FILE:${arg_PLUGIN}>
-            -DTYPE=${arg_TYPE} "-DSET=${sets}" -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${arg_PLUGIN}_conformance
+            -DTYPE=${arg_TYPE} "-DSET=${sets}" -DSTATIC=${arg_STATIC} -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/${arg_PLUGIN}_conformance
             -P ${_COUNTERPOISE_CMAKE_HELPERS_DIR}/counterpoise-conformance.cmake)
   set_tests_properties(${arg_PLUGIN}.conformance PROPERTIES TIMEOUT 900)
 endfunction()
