@@ -1,5 +1,5 @@
 // `none`: estimates nothing. The baseline of an ablation: the controller sees no payload.
-#include "core/registry.h"
+#include "core/framework/registry.h"
 
 namespace counterpoise {
 namespace {
@@ -22,7 +22,7 @@ class NoneEstimator final : public PayloadEstimator {
   }
 };
 
-COUNTERPOISE_REGISTER_ESTIMATOR(NoneEstimator, "none", "no estimate: the hand is taken to hold nothing");
+COUNTERPOISE_REGISTER_DEFAULT_ESTIMATOR(NoneEstimator, "none", "no estimate: the hand is taken to hold nothing");
 
 }  // namespace
 }  // namespace counterpoise

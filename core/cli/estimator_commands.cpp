@@ -14,10 +14,11 @@
 #include <sstream>
 
 #include "core/cli/commands.h"
-#include "core/estimator_log.h"
-#include "core/experiment.h"
-#include "core/registry.h"
-#include "core/runner.h"
+#include "core/experiment/estimator_log.h"
+#include "core/experiment/experiment.h"
+#include "core/framework/install_layout.h"
+#include "core/framework/registry.h"
+#include "core/experiment/runner.h"
 
 namespace counterpoise::cli {
 namespace {
@@ -73,7 +74,7 @@ EstimatorChoice ReadEstimatorConfig(const std::string& type, const std::vector<s
 }
 
 // The tool.source an estimator's config resolved to; empty for an estimator without the shared
-// tool section (core/payload_math.h, ToolConfig).
+// tool section (core/model/payload_math.h, ToolConfig).
 std::string ToolSource(const EstimatorChoice& choice) {
   if (!HasKey(*choice.entry, "tool.source")) return "";
   const YAML::Node source = Lookup(Lookup(choice.entry->write_config(choice.config), "tool"), "source");
@@ -278,7 +279,7 @@ std::vector<Simulation> ReadScenarios(const std::string& path) {
 }
 
 std::string DefaultScenarioFile() {
-  return (std::filesystem::path(COUNTERPOISE_EXPERIMENTS_DIR) / "estimators" / "scenarios.yaml").string();
+  return (DataDir() / "experiments" / "estimators" / "scenarios.yaml").string();
 }
 
 struct Score {

@@ -9,12 +9,12 @@
 #include <memory>
 #include <optional>
 
-#include "core/model_description.h"
-#include "core/registry.h"
-#include "core/sensor_faults.h"
-#include "core/sensor_noise.h"
-#include "core/wrist_kinematics.h"
-#include "core/zmp.h"
+#include "core/model/model_description.h"
+#include "core/framework/registry.h"
+#include "core/sensing/sensor_faults.h"
+#include "core/framework/sensor_noise.h"
+#include "core/model/wrist_kinematics.h"
+#include "core/model/zmp.h"
 #include "plants/humanoid/stiction_contact.h"
 #include "plants/humanoid/time_stepper.h"
 #include "plants/timed_force.h"
@@ -957,7 +957,7 @@ SensorSnapshot HumanoidSimulation::Sense() {
   for (std::size_t h = 0; h < plant_.hands().size(); ++h) {
     const int sensor_index = plant_.hands()[h].sensor;
     std::optional<WristKinematics>& wrist_kinematics = wrist_kinematics_[h];
-    // The sensor frame's motion (a, ω, α) comes from the same measurements (core/wrist_kinematics.h).
+    // The sensor frame's motion (a, ω, α) comes from the same measurements (core/model/wrist_kinematics.h).
     if (!wrist_kinematics) {
       const Sensor& sensor = plant_.sensors()[sensor_index];
       WristKinematicsModel model;

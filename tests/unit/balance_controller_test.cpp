@@ -10,9 +10,9 @@
 #include <iostream>
 #include <set>
 
-#include "core/metrics.h"
-#include "core/random.h"
-#include "core/runner.h"
+#include "core/experiment/metrics.h"
+#include "core/framework/random.h"
+#include "core/experiment/runner.h"
 #include "test_util.h"
 
 namespace counterpoise {
@@ -75,7 +75,7 @@ TEST(BalanceController, Fig6WithCeresInertialKeepsCoMAndZmpStill) {
 
 // A load in each hand, loaded and unloaded independently: each hand's estimate joins the model CoM,
 // so the true CoM and the ZMP stay within 5 mm in steady state, and at least 40 % of the run is
-// steady (from 1 s on, outside every event's window of core/metrics.cpp: the event plus 1 s).
+// steady (from 1 s on, outside every event's window of core/experiment/metrics.cpp: the event plus 1 s).
 TEST(BalanceController, TwoHandsHoldTheCoMAndZmpWithinFiveMillimetres) {
   const std::string file = testing::SourcePath("experiments/examples/two_hands.yaml");
   const ExperimentConfig config = LoadExperiment(file, {});

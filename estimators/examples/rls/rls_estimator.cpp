@@ -6,12 +6,12 @@
 // one scalar RLS update of a 4×4 covariance, weighted by the sensor noise, with exponential
 // forgetting; a force innovation above a threshold for a few samples resets the covariance so a
 // new load is picked up at once. The tool beyond each wrist sensor is taken out with the shared
-// core/payload_math.h functions, like the built-in estimators; a static log (no motion columns)
+// core/model/payload_math.h functions, like the built-in estimators; a static log (no motion columns)
 // serves too, so it declares no needs.
 #include <cmath>
 
-#include "core/payload_math.h"
-#include "core/registry.h"
+#include "core/model/payload_math.h"
+#include "core/framework/registry.h"
 
 namespace {
 

@@ -1,0 +1,154 @@
+#include "core/experiment/metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace counterpoise {
+
+void MetricSeries::Append(double time, const Zmp& measured, const GroundTruth& truth) {
+  t.push_back(time);
+  zmp.push_back(measured.position);
+  com.push_back(truth.com.head<2>());
+  base.push_back(truth.base_position.head<2>());
+  if (!truth.hands.empty()) basket.push_back(truth.hands.front().basket.head<2>());
+}
+
+double MeanOver(const std::vector<double>& t, const std::vector<double>& values, double t0, double t1) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    const double time = t[r];
+    if (time >= t0 && time <= t1) {
+      sum += values[r];
+      ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::vector<double> MovingAverage(const std::vector<double>& t, const std::vector<double>& values, double window) {
+  std::vector<double> out(t.size());
+  double sum = 0.0;
+  std::size_t first = 0;
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    sum += values[r];
+    while (t[r] - t[first] > window + 1e-12) sum -= values[first++];
+    out[r] = sum / static_cast<double>(r - first + 1);
+  }
+  return out;
+}
+
+ScheduleWindows CalcScheduleWindows(const std::vector<PayloadEventInfo>& events, double duration) {
+  ScheduleWindows w;
+  if (duration < w.reference_end) {
+    w.reference_start = 0.0;
+    w.reference_end = 0.0;
+  }
+  double first_unload = duration, last_load_end = -1.0;
+  for (const auto& e : events) {
+    if (!e.load && e.time < first_unload) first_unload = e.time;
+    w.transients.emplace_back(e.time, e.time + e.duration + 1.0);
+  }
+  for (const auto& e : events) {
+    if (e.load && e.time < first_unload) last_load_end = std::max(last_load_end, e.time + e.duration);
+  }
+  if (last_load_end >= 0 && last_load_end < first_unload) {
+    w.has_plateau = true;
+    w.plateau_end = first_unload;
+    w.plateau_start = std::max(last_load_end, first_unload - 2.0);
+  }
+  return w;
+}
+
+namespace {
+
+bool InTransient(const ScheduleWindows& w, double t) {
+  for (const auto& [a, b] : w.transients) {
+    if (t >= a && t < b) return true;
+  }
+  return false;
+}
+
+// One planar channel as its x and y components.
+struct Planar {
+  std::vector<double> x, y;
+  bool ok() const { return !x.empty(); }
+};
+
+Planar Split(const std::vector<Eigen::Vector2d>& channel) {
+  Planar p;
+  for (const auto& v : channel) {
+    p.x.push_back(v.x());
+    p.y.push_back(v.y());
+  }
+  return p;
+}
+
+}  // namespace
+
+nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& status, const PlantInfo& plant,
+                              double duration) {
+  nlohmann::json metrics;
+  metrics["outcome"] = ToString(status.outcome);
+  metrics["outcome_time_s"] = status.t;
+  if (!status.message.empty()) metrics["outcome_message"] = status.message;
+  metrics["logged_rows"] = series.size();
+  if (series.size() == 0) return metrics;
+
+  const std::vector<double>& t = series.t;
+  const ScheduleWindows w = CalcScheduleWindows(plant.payload_events, duration);
+  auto reference = [&](const Planar& c) {
+    if (w.reference_end <= 0) return Eigen::Vector2d(c.x[0], c.y[0]);
+    return Eigen::Vector2d(MeanOver(t, c.x, w.reference_start, w.reference_end),
+                           MeanOver(t, c.y, w.reference_start, w.reference_end));
+  };
+  const double count_from = std::min(1.0, duration);
+
+  auto deviations = [&](const std::vector<double>& xs, const std::vector<double>& ys,
+                        const Eigen::Vector2d& ref, const std::string& name) {
+    double all = 0.0, steady = 0.0;
+    for (std::size_t r = 0; r < t.size(); ++r) {
+      const double time = t[r];
+      if (time < count_from) continue;
+      const double d = std::hypot(xs[r] - ref.x(), ys[r] - ref.y());
+      all = std::max(all, d);
+      if (!InTransient(w, time)) steady = std::max(steady, d);
+    }
+    metrics[name + "_deviation_max_m"] = all;
+    if (!plant.payload_events.empty()) metrics[name + "_deviation_steady_max_m"] = steady;
+  };
+
+  // The ground truth channels a plant does not report (a plant without a base or a payload hand)
+  // stay empty, and so do the metrics that need them.
+  const Planar com = Split(series.com), zmp = Split(series.zmp), pelvis = Split(series.base),
+               basket = Split(series.basket);
+  if (com.ok()) deviations(com.x, com.y, reference(com), "com");
+  if (zmp.ok()) {
+    deviations(MovingAverage(t, zmp.x, 0.02), MovingAverage(t, zmp.y, 0.02), reference(zmp), "zmp");
+    const Eigen::Vector2d ref = reference(zmp);
+    const Eigen::Vector2d last(MeanOver(t, zmp.x, duration - 2.0, duration),
+                               MeanOver(t, zmp.y, duration - 2.0, duration));
+    if (!plant.payload_events.empty()) metrics["zmp_return_error_m"] = (last - ref).norm();
+  }
+
+  if (com.ok() && basket.ok() && w.has_plateau) {
+    Eigen::Vector2d u(basket.x[0] - com.x[0], basket.y[0] - com.y[0]);
+    if (u.norm() > 1e-9) {
+      u.normalize();
+      metrics["load_direction"] = {u.x(), u.y()};
+      auto shift = [&](const Planar& c, const std::string& name) {
+        if (!c.ok()) return;
+        const Eigen::Vector2d plateau(MeanOver(t, c.x, w.plateau_start, w.plateau_end),
+                                      MeanOver(t, c.y, w.plateau_start, w.plateau_end));
+        metrics[name + "_shift_toward_load_plateau_m"] = (plateau - reference(c)).dot(u);
+      };
+      shift(com, "com");
+      shift(zmp, "zmp");
+      shift(pelvis, "pelvis");
+    }
+  }
+  return metrics;
+}
+
+}  // namespace counterpoise
