@@ -4,11 +4,10 @@
 // pseudo-inverse. With augmentation (eq. 8–9) the estimated object joins the hand as a point
 // mass, so the model CoM is the CoM of robot and object, and the references never change. A
 // change of the estimate is partly fed forward (eq. 5 alone takes a load back only at the rate
-// K_G − K_z), with the acceleration bounded by ZMP budgets; without a valid estimate for
-// estimate_timeout, augmentation falls back to none until one returns.
+// K_G − K_z), with the acceleration bounded by ZMP budgets. The host's estimate gate decides
+// when an estimate is given up (core/host_sensing.h); the base pose is the host's floating-base
+// estimate.
 // Derivation in the code's notation: docs/mecom.md.
-#include <spdlog/spdlog.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <cmath>
@@ -18,6 +17,7 @@
 #include "core/kinematics.h"
 #include "core/model_description.h"
 #include "core/registry.h"
+#include "core/spatial.h"
 
 namespace counterpoise {
 namespace {
@@ -47,7 +47,6 @@ struct ComZmpConfig {
   double feedforward_zmp_budget = 0.005;
   double feedforward_braking_budget = 0.04;
   double feedforward_time_constant = 0.005;
-  double estimate_timeout = 1.0;
 
   template <class A>
   void Visit(A& a) {
@@ -75,9 +74,6 @@ struct ComZmpConfig {
     a("feedforward_time_constant", feedforward_time_constant,
       Doc("the feed-forward moves no faster than what is pending over this time, so that the small "
           "changes of a noisy estimate do not shake the body [s]").Greater(0));
-    a("estimate_timeout", estimate_timeout,
-      Doc("after this long without a valid estimate (having had one), augmentation falls back to none "
-          "until a valid estimate returns [s]").Min(0));
     a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
     a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
     a("cartesian_arms", cartesian_arms,
@@ -95,12 +91,6 @@ struct ComZmpConfig {
     a("k_shift", k_shift, Doc("rate of the reference shift [1/s]").Min(0));
   }
 };
-
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 // Twist transform from the pelvis to a point r away: [v; ω] at the point = X·[v_o; ω_o].
 Matrix6d TwistTransform(const Eigen::Vector3d& r) {
@@ -221,7 +211,6 @@ class ComZmpController final : public BalanceController {
       }
     }
     root_ = robot.root_link;
-    imu_link_ = robot.FindLink(desc.imu_link.empty() ? desc.pelvis_link : desc.imu_link);
     // The held object rides on the payload hand's sensor link.
     for (const auto& s : desc.sensors) {
       if (s.name == desc.payload_hand.sensor) {
@@ -244,13 +233,13 @@ class ComZmpController final : public BalanceController {
 
   struct State : ComponentState {
     explicit State(const KinematicModel& model)
-        : data(model), data0(model),
+        : data(model),
           point_jacobian(6, model.num_joints()),
           resolved(model.num_joints()),
           JG1(3, 6), JGM(3, 6), base_solve(6, 6), qd1(6),
           A(18, 6 + model.num_joints()), b(18), whole_body(18, 6 + model.num_joints()),
           posture(6 + model.num_joints()), A_posture(18), x(6 + model.num_joints()) {}
-    KinematicData data, data0;  // world kinematics; kinematics with the root at the origin
+    KinematicData data;  // world kinematics at the host's base estimate
     Eigen::VectorXd q0, q_cmd, qd;
     // Resolver work space (allocated once, see DampedWork).
     Matrix6Xd point_jacobian;
@@ -263,8 +252,7 @@ class ComZmpController final : public BalanceController {
     Eigen::VectorXd b;
     DampedWork whole_body;
     Eigen::VectorXd posture, A_posture, x;
-    Eigen::Vector3d foot_anchor = Eigen::Vector3d::Zero();  // support foot in the world
-    bool anchored = false;
+    bool ticked = false;  // a tick has run (dt is known)
     Eigen::Matrix3d base_rotation0 = Eigen::Matrix3d::Identity();
     Eigen::Vector3d com_ref = Eigen::Vector3d::Zero();
     Eigen::Vector2d zmp_ref = Eigen::Vector2d::Zero();
@@ -273,8 +261,6 @@ class ComZmpController final : public BalanceController {
     int samples = 0;
     bool started = false;
     PayloadEstimate held;  // last valid estimate
-    double invalid_since = -1.0;  // first tick of the current run of invalid estimates; -1: valid
-    bool fallback = false;        // estimate_timeout passed: augmentation is off
     // Feed-forward of estimate changes (augmentation_feedforward): the shift of the model CoM the
     // body has yet to take back, and the estimate it was last measured against.
     Eigen::Vector2d ff_pending = Eigen::Vector2d::Zero();
@@ -304,7 +290,7 @@ class ComZmpController final : public BalanceController {
   void Update(const ControllerInput& input, ComponentState& base_state, JointCommand* command) const override {
     State& st = base_state.As<State>();
     const SensorSnapshot& s = input.sensors;
-    const double dt = st.anchored ? s.t - last_t(st) : 0.0;
+    const double dt = st.ticked ? s.t - last_t(st) : 0.0;
     UpdateModel(s, input.payload, &st);
     st.last_time = s.t;
 
@@ -350,7 +336,8 @@ class ComZmpController final : public BalanceController {
     // run faster for the same distance (docs/mecom.md, "Choosing the gains").
     if (dt > 0) {
       // ω² = g / CoM height above the support foot.
-      const double omega2 = info_.gravity / std::max(0.1, st.com_ref.z() - st.foot_anchor.z());
+      const double foot_z = st.data.pose[sections_[base_].end_link].translation.z();
+      const double omega2 = info_.gravity / std::max(0.1, st.com_ref.z() - foot_z);
       const double a_speed_up = config_.feedforward_zmp_budget * omega2;
       const double a_brake = config_.feedforward_braking_budget * omega2;
       const double pending = st.ff_pending.norm();
@@ -397,7 +384,7 @@ class ComZmpController final : public BalanceController {
   std::vector<std::string> TraceColumns() const override {
     return {"com_x",        "com_y",        "com_z",      "com_ref_x",        "com_ref_y",
             "zmp_ref_x",    "zmp_ref_y",    "augment_mass", "feedforward_x", "feedforward_y",
-            "augmentation_fallback", "saturated"};
+            "saturated"};
   }
   void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
     const State& st = base_state.As<State>();
@@ -405,7 +392,7 @@ class ComZmpController final : public BalanceController {
     row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() - shift.x(),
                              st.com_ref.y() - shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
                              st.extra.empty() ? 0.0 : st.extra.front().mass, st.ff_velocity.x(), st.ff_velocity.y(),
-                             st.fallback ? 1.0 : 0.0, static_cast<double>(st.saturated)});
+                             static_cast<double>(st.saturated)});
   }
 
  private:
@@ -418,46 +405,21 @@ class ComZmpController final : public BalanceController {
     return -1;
   }
 
-  // Keeps the last valid estimate; after estimate_timeout without one, augmentation falls back
-  // to none until a valid estimate returns. Logs once per episode (the only formatting, off the
-  // normal path).
-  void UpdateFallback(double t, const PayloadEstimate& estimate, State* st) const {
-    if (estimate.valid) {
-      st->held = estimate;
-      st->invalid_since = -1.0;
-      if (st->fallback) {
-        st->fallback = false;
-        spdlog::info("com_zmp: valid payload estimate again at t = {:.3f} s; augmentation on", t);
-      }
-      return;
-    }
-    if (!st->held.valid || !config_.augmentation) return;  // nothing to fall back from
-    if (st->invalid_since < 0) st->invalid_since = t;
-    if (!st->fallback && t - st->invalid_since > config_.estimate_timeout) {
-      st->fallback = true;
-      spdlog::warn("com_zmp: no valid payload estimate since t = {:.3f} s; augmentation off (estimate_timeout {:g} s)",
-                   st->invalid_since, config_.estimate_timeout);
-    }
-  }
-
-  // The robot as the controller sees it: encoders, the IMU's orientation, and the support foot
-  // taken as fixed where it stood at the first tick.
+  // The robot as the controller sees it: the encoders at the host's floating-base estimate. The
+  // estimate comes through the host's gate: invalid, it is not augmented.
   void UpdateModel(const SensorSnapshot& s, const PayloadEstimate& estimate, State* st) const {
-    UpdateKinematics(*model_, s.joints.q, Pose(), &st->data0);
+    CP_CHECK(s.base.valid, "the host gives a floating-base estimate for a plant with a robot model");
     Pose base;
-    base.rotation = s.imu.orientation.toRotationMatrix() * st->data0.pose[imu_link_].rotation.transpose();
-    const int foot = sections_[base_].end_link;
-    const Eigen::Vector3d foot_from_root = base.rotation * st->data0.pose[foot].translation;
-    if (!st->anchored) {
-      st->anchored = true;
-      st->foot_anchor = foot_from_root;  // the world's origin is the root's first position
+    base.rotation = s.base.rotation;
+    base.translation = s.base.position;
+    if (!st->ticked) {
+      st->ticked = true;
       st->base_rotation0 = base.rotation;
     }
-    base.translation = st->foot_anchor - foot_from_root;
     UpdateKinematics(*model_, s.joints.q, base, &st->data);
 
-    UpdateFallback(s.t, estimate, st);
-    const bool augmenting = st->held.valid && !st->fallback;
+    if (estimate.valid) st->held = estimate;
+    const bool augmenting = estimate.valid;
     const double target = augmenting ? st->held.mass : 0.0;
     const double dt = s.t - st->last_time;
     const double tau = config_.augmentation_time_constant;
@@ -471,7 +433,7 @@ class ComZmpController final : public BalanceController {
     st->com = st->data.com;
 
     // Only a change of the estimate itself is a change of the load: switching augmentation off
-    // or on (estimate_timeout) moves the model CoM but not the robot, and is not fed forward.
+    // or on (the host's estimate gate) moves the model CoM but not the robot, and is not fed forward.
     if (config_.augmentation && config_.augmentation_feedforward > 0 && payload_link_ >= 0) {
       if (augmenting && st->ff_has && st->started) {
         const Eigen::Vector3d shift =
@@ -611,7 +573,7 @@ class ComZmpController final : public BalanceController {
   std::unique_ptr<KinematicModel> model_;
   std::vector<Section> sections_;
   std::vector<int> cartesian_;  // sections with an embedded Cartesian motion (the other leg, Cartesian arms)
-  int base_ = -1, other_leg_ = -1, root_ = -1, imu_link_ = -1, payload_link_ = -1;
+  int base_ = -1, other_leg_ = -1, root_ = -1, payload_link_ = -1;
   Pose sensor_in_link_;
   Eigen::VectorXd lower_, upper_;
 };

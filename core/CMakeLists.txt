@@ -16,6 +16,7 @@ target_sources(counterpoise PRIVATE
   robot_description.cpp
   runner.cpp
   sensor_faults.cpp
+  host_sensing.cpp
   sensor_screen.cpp
   sweep.cpp
   sweep_runner.cpp
@@ -35,6 +36,7 @@ set(COUNTERPOISE_PUBLIC_HEADERS
   ${CMAKE_CURRENT_SOURCE_DIR}/plant.h
   ${CMAKE_CURRENT_SOURCE_DIR}/random.h
   ${CMAKE_CURRENT_SOURCE_DIR}/registry.h
+  ${CMAKE_CURRENT_SOURCE_DIR}/spatial.h
   ${CMAKE_CURRENT_SOURCE_DIR}/types.h
   PARENT_SCOPE)
 

@@ -14,6 +14,7 @@ struct TopLevel {
   double control_rate = 1000.0;
   std::vector<std::string> plugins;
   LogConfig log;
+  EstimateGateConfig estimate_gate;
 
   template <class A>
   void Visit(A& a) {
@@ -23,6 +24,7 @@ struct TopLevel {
     a("control_rate", control_rate, Doc("control ticks per second [Hz]").Greater(0).Max(100000));
     a("plugins", plugins, Doc("shared libraries to load before the sections are read").Path());
     a("log", log, Doc("what the run writes"));
+    a("estimate_gate", estimate_gate, Doc("what the host hands the controller when a hand's estimator gives no valid estimate"));
   }
 };
 
@@ -94,6 +96,7 @@ ExperimentConfig ReadExperiment(const YAML::Node& root, const ConfigSource& sour
   config.control_rate = top.control_rate;
   config.plugins = top.plugins;
   config.log = top.log;
+  config.estimate_gate = top.estimate_gate;
 
   for (std::size_t i = 0; i < top.plugins.size(); ++i) {
     try {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/config.h"
+#include "core/host_sensing.h"
 #include "core/registry.h"
 
 namespace counterpoise {
@@ -42,6 +43,7 @@ struct ExperimentConfig {
   ComponentChoice<PayloadEstimator> estimator;
   ComponentChoice<BalanceController> controller;
   LogConfig log;
+  EstimateGateConfig estimate_gate;
 
   std::string source_file;  ///< the file it came from, as given
   YAML::Node resolved;      ///< the whole config with every default filled in

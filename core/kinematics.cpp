@@ -75,8 +75,7 @@ void UpdateKinematics(const KinematicModel& model, const Eigen::VectorXd& q, con
   }
 }
 
-void UpdateCenterOfMass(const KinematicModel& model, const std::vector<PointMass>& extra,
-                        KinematicData* data) {
+void UpdateSubtrees(const KinematicModel& model, const std::vector<PointMass>& extra, KinematicData* data) {
   const auto& order = model.order();
   for (int l : order) {
     const KinematicModel::Link& link = model.link(l);
@@ -95,15 +94,18 @@ void UpdateCenterOfMass(const KinematicModel& model, const std::vector<PointMass
     data->subtree_mass[parent] += data->subtree_mass[*it];
     data->subtree_moment[parent] += data->subtree_moment[*it];
   }
-  const int root = order.front();
+}
+
+void UpdateCenterOfMass(const KinematicModel& model, const std::vector<PointMass>& extra,
+                        KinematicData* data) {
+  UpdateSubtrees(model, extra, data);
+  const int root = model.order().front();
   data->mass = data->subtree_mass[root];
   data->com = data->subtree_moment[root] / data->mass;
   // v_G = v_o + ω_o × (p_G − p_o) = v_o − [(p_G − p_o)×] ω_o.
   const Eigen::Vector3d r = data->com - data->pose[root].translation;
-  Eigen::Matrix3d skew;
-  skew << 0, -r.z(), r.y(), r.z(), 0, -r.x(), -r.y(), r.x(), 0;
   data->com_base_jacobian.leftCols<3>().setIdentity();
-  data->com_base_jacobian.rightCols<3>() = -skew;
+  data->com_base_jacobian.rightCols<3>() = -Skew(r);
   for (int j = 0; j < model.num_joints(); ++j) {
     const int l = model.joint_link(j);
     const double m = data->subtree_mass[l];
@@ -133,6 +135,53 @@ void CalcPointJacobian(const KinematicModel& model, const KinematicData& data, i
       jacobian->col(j).tail<3>() = a;
     }
   }
+}
+
+RigidBodyInertia CalcSubtreeInertia(const KinematicModel& model, const KinematicData& data, int link,
+                                    const Pose& frame_in_link) {
+  RigidBodyInertia total;
+  total.mass = data.subtree_mass[link];
+  if (total.mass <= 0) return total;
+  const Pose world_to_frame = (data.pose[link] * frame_in_link).Inverse();
+  total.com = world_to_frame * Eigen::Vector3d(data.subtree_moment[link] / total.mass);
+  const RobotDescription& robot = model.robot();
+  for (int l = 0; l < model.num_links(); ++l) {
+    if (!IsInSubtree(robot, link, l) || !robot.links[l].inertial) continue;
+    const LinkInertial& in = *robot.links[l].inertial;
+    const Eigen::Matrix3d R = world_to_frame.rotation * data.pose[l].rotation;
+    total.inertia += R * in.inertia * R.transpose() +
+                     ParallelAxisShift(in.mass, world_to_frame * (data.pose[l] * in.com) - total.com);
+  }
+  return total;
+}
+
+RigidBodyInertia CalcDistalInertia(const RobotDescription& robot, int link, const Pose& sensor_in_link,
+                                   const Eigen::VectorXd& q) {
+  const KinematicModel model(robot);
+  KinematicData data(model);
+  UpdateKinematics(model, q, Pose(), &data);
+  UpdateSubtrees(model, {}, &data);
+  return CalcSubtreeInertia(model, data, link, sensor_in_link);
+}
+
+std::vector<Pose> CalcLinkPoses(const RobotDescription& robot, const Eigen::VectorXd& q_actuated,
+                                const Pose& root_pose) {
+  CP_CHECK(q_actuated.size() == static_cast<Eigen::Index>(robot.actuated.size()),
+           "expected " + std::to_string(robot.actuated.size()) + " joint positions for " + robot.name +
+               ", found " + std::to_string(q_actuated.size()));
+  const KinematicModel model(robot);
+  KinematicData data(model);
+  UpdateKinematics(model, q_actuated, root_pose, &data);
+  return data.pose;
+}
+
+Eigen::Vector3d CalcCenterOfMass(const RobotDescription& robot, const Eigen::VectorXd& q_actuated,
+                                 const Pose& root_pose) {
+  const KinematicModel model(robot);
+  KinematicData data(model);
+  UpdateKinematics(model, q_actuated, root_pose, &data);
+  UpdateCenterOfMass(model, {}, &data);
+  return data.com;
 }
 
 bool JointMovesLink(const KinematicModel& model, int joint, int link) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/robot_description.h"
+#include "core/spatial.h"
 
 namespace counterpoise {
 
@@ -75,6 +76,10 @@ struct KinematicData {
 void UpdateKinematics(const KinematicModel& model, const Eigen::VectorXd& q, const Pose& base,
                       KinematicData* data);
 
+/// Subtree masses and moments (KinematicData::subtree_mass, subtree_moment) after
+/// UpdateKinematics, `extra` point masses counted as parts of their links. Allocates nothing.
+void UpdateSubtrees(const KinematicModel& model, const std::vector<PointMass>& extra, KinematicData* data);
+
 /// Whole-body CoM, its 3×n Jacobian with respect to the joint angles (base fixed) and its base
 /// block (eq. 3), after UpdateKinematics. Allocates nothing. `extra` point masses (a held object) count as parts of their links, so
 /// every joint that carries them sees them in its column. O(n): subtree masses and moments
@@ -88,6 +93,28 @@ void UpdateCenterOfMass(const KinematicModel& model, const std::vector<PointMass
 /// the root and the link have non-zero columns.
 void CalcPointJacobian(const KinematicModel& model, const KinematicData& data, int link,
                        const Eigen::Vector3d& point, Eigen::Matrix<double, 6, Eigen::Dynamic>* jacobian);
+
+/// Mass properties of everything at and beyond `link` (the distal side of a sensor on its inboard
+/// joint) in the frame `frame_in_link` of that link, after UpdateSubtrees: the subtree's mass and
+/// moment give its CoM, each link's inertia is rotated into the frame and shifted to that CoM.
+RigidBodyInertia CalcSubtreeInertia(const KinematicModel& model, const KinematicData& data, int link,
+                                    const Pose& frame_in_link);
+
+/// The same at joint positions `q` (order of robot.actuated) for a robot description: builds a
+/// model and its data (allocates; for set-up and tools, not for a control tick).
+RigidBodyInertia CalcDistalInertia(const RobotDescription& robot, int link, const Pose& sensor_in_link,
+                                   const Eigen::VectorXd& q);
+
+/// Forward kinematics for a robot description: the pose of every link in the world (indexed like
+/// robot.links) for joint positions `q_actuated` (order of robot.actuated) and the root link at
+/// `root_pose`, through UpdateKinematics (allocates; for set-up, tools and tests).
+std::vector<Pose> CalcLinkPoses(const RobotDescription& robot, const Eigen::VectorXd& q_actuated,
+                                const Pose& root_pose = Pose());
+
+/// Whole-body CoM of a robot description at joint positions `q_actuated` and the root at
+/// `root_pose`, through UpdateCenterOfMass (allocates; for set-up, tools and tests).
+Eigen::Vector3d CalcCenterOfMass(const RobotDescription& robot, const Eigen::VectorXd& q_actuated,
+                                 const Pose& root_pose = Pose());
 
 /// True when actuated joint j moves `link` (lies on the path from the root to it).
 bool JointMovesLink(const KinematicModel& model, int joint, int link);

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "core/errors.h"
+#include "core/kinematics.h"
 
 #ifndef COUNTERPOISE_MODEL_DIR
 #error "COUNTERPOISE_MODEL_DIR must name the folder of the built-in models"

@@ -5,12 +5,6 @@
 namespace counterpoise {
 namespace {
 
-Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d s;
-  s << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return s;
-}
-
 // I·v = L(v)·p for the inertia vector p = (xx, yy, zz, xy, xz, yz).
 Eigen::Matrix<double, 3, 6> InertiaTimesVectorMap(const Eigen::Vector3d& v) {
   Eigen::Matrix<double, 3, 6> L;
@@ -32,6 +26,11 @@ Eigen::Vector3d CalcStaticCom(const Wrench& wrench) {
   const double f2 = wrench.force.squaredNorm();
   if (f2 <= 0) return Eigen::Vector3d::Zero();
   return wrench.force.cross(wrench.torque) / f2;
+}
+
+Eigen::Vector3d CalcStaticCom(const Wrench& wrench, const Eigen::Vector3d& prior) {
+  const Eigen::Vector3d axis = wrench.force.normalized();
+  return CalcStaticCom(wrench) + axis * axis.dot(prior);
 }
 
 Wrench CalcBodyWrench(const RigidBodyInertia& body, const WristSample& s) {
@@ -94,10 +93,8 @@ RigidBodyInertia CombineMasses(const RigidBodyInertia& hand, double object_mass,
   link.mass = hand.mass + object_mass;
   link.com = link.mass > 0 ? (hand.mass * hand.com + object_mass * object_com) / link.mass : hand.com;
   // Parallel-axis theorem for the hand's inertia about the combined CoM; the object as a point.
-  auto shift = [](double m, const Eigen::Vector3d& d) {
-    return m * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-  };
-  link.inertia = hand.inertia + shift(hand.mass, hand.com - link.com) + shift(object_mass, object_com - link.com);
+  link.inertia = hand.inertia + ParallelAxisShift(hand.mass, hand.com - link.com) +
+                 ParallelAxisShift(object_mass, object_com - link.com);
   return link;
 }
 

@@ -10,16 +10,10 @@
 #include <Eigen/Core>
 
 #include "core/config.h"
+#include "core/spatial.h"
 #include "core/types.h"
 
 namespace counterpoise {
-
-/// Mass properties of a rigid body beyond the sensor, in sensor axes.
-struct RigidBodyInertia {
-  double mass = 0.0;                                   ///< [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();       ///< CoM in the sensor frame [m]
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();   ///< about the CoM, sensor axes [kg·m²]
-};
 
 /// Eq. 6 of the paper: m = |f| / |a_total|, with a_total the object's total acceleration
 /// (gravity and motion: g − a for an object on the sensor). Zero when |a_total| is zero.
@@ -28,6 +22,10 @@ double CalcStaticMass(const Eigen::Vector3d& force, const Eigen::Vector3d& total
 /// Eq. 7 of the paper: r = (f × n) / (fᵀf) — the part of the CoM perpendicular to the force (the
 /// only part one static pose observes). Zero when f is zero.
 Eigen::Vector3d CalcStaticCom(const Wrench& wrench);
+
+/// Eq. 7 with a prior: the part of the CoM perpendicular to the force from the wrench, the part
+/// along the force from `prior` (what one static pose cannot see).
+Eigen::Vector3d CalcStaticCom(const Wrench& wrench, const Eigen::Vector3d& prior);
 
 /// The Newton–Euler wrench a rigid body exerts on the sensor it hangs from:
 ///   f = m·(g − a − α×c − ω×(ω×c)),   n = c×f − I_c·α − ω×(I_c·ω).

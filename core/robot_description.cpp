@@ -449,57 +449,6 @@ RobotDescription LoadUrdf(const std::string& path) {
 
 // --- Kinematics ---------------------------------------------------------------------------------
 
-std::vector<Pose> CalcLinkPoses(const RobotDescription& robot, const Eigen::VectorXd& q_actuated,
-                                const Pose& root_pose) {
-  CP_CHECK(q_actuated.size() == static_cast<Eigen::Index>(robot.actuated.size()),
-           "expected " + std::to_string(robot.actuated.size()) + " joint positions for " + robot.name +
-               ", found " + std::to_string(q_actuated.size()));
-  std::vector<double> q(robot.joints.size(), 0.0);
-  for (std::size_t i = 0; i < robot.actuated.size(); ++i) q[robot.actuated[i]] = q_actuated[i];
-
-  std::vector<Pose> poses(robot.links.size());
-  CP_CHECK(robot.root_link >= 0, "a RobotDescription without a root link");
-  poses[robot.root_link] = root_pose;
-  // Document order does not put parents first, so walk the tree from the root.
-  std::vector<int> stack{robot.root_link};
-  while (!stack.empty()) {
-    const int parent = stack.back();
-    stack.pop_back();
-    for (int j : robot.links[parent].child_joints) {
-      const JointDescription& joint = robot.joints[j];
-      Pose motion;
-      switch (joint.type) {
-        case JointType::kRevolute:
-        case JointType::kContinuous:
-          motion.rotation = Eigen::AngleAxisd(q[j], joint.axis).toRotationMatrix();
-          break;
-        case JointType::kPrismatic:
-          motion.translation = q[j] * joint.axis;
-          break;
-        case JointType::kFixed:
-          break;
-      }
-      poses[joint.child_link] = poses[parent] * joint.origin * motion;
-      stack.push_back(joint.child_link);
-    }
-  }
-  return poses;
-}
-
-Eigen::Vector3d CalcCenterOfMass(const RobotDescription& robot, const std::vector<Pose>& link_poses) {
-  CP_CHECK(link_poses.size() == robot.links.size(), "one pose per link");
-  double mass = 0.0;
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    const auto& inertial = robot.links[l].inertial;
-    if (!inertial || inertial->mass <= 0.0) continue;
-    mass += inertial->mass;
-    moment += inertial->mass * (link_poses[l] * inertial->com);
-  }
-  if (mass <= 0.0) return link_poses[robot.root_link].translation;
-  return moment / mass;
-}
-
 double CalcSubtreeMass(const RobotDescription& robot, int link) {
   CP_CHECK(link >= 0 && link < static_cast<int>(robot.links.size()), "link index in range");
   double mass = 0.0;

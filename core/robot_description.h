@@ -85,17 +85,6 @@ RobotDescription LoadUrdf(const std::string& path);
 /// The same from URDF text (tests, fuzzing); `source` names it in messages.
 RobotDescription ParseUrdf(const std::string& xml, const std::string& source);
 
-/// Forward kinematics: the pose of every link in the world (indexed like `robot.links`), for
-/// joint positions `q_actuated` in the order of `robot.actuated` and the root link at `root_pose`.
-/// A revolute or continuous joint rotates its child by q about the axis; a prismatic one
-/// translates it by q along the axis: X_child = X_parent · origin · motion(q).
-std::vector<Pose> CalcLinkPoses(const RobotDescription& robot, const Eigen::VectorXd& q_actuated,
-                                const Pose& root_pose = Pose());
-
-/// Whole-body centre of mass in the world, c = Σ m_i (R_i c_i + p_i) / Σ m_i, for link poses from
-/// CalcLinkPoses. Massless links are skipped; a robot without mass gives the root position.
-Eigen::Vector3d CalcCenterOfMass(const RobotDescription& robot, const std::vector<Pose>& link_poses);
-
 /// Total mass of the links at and beyond `link` (its distal side) [kg].
 double CalcSubtreeMass(const RobotDescription& robot, int link);
 

@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "core/build_info.h"
+#include "core/host_sensing.h"
 #include "core/metrics.h"
 #include "core/plugin_loader.h"
 #include "core/result_folder.h"
@@ -186,7 +187,8 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     std::vector<std::string> columns = {"t", "zmp_x", "zmp_y", "zmp_fz"};
     for (const auto& joint : info.joint_names) columns.push_back("q_" + joint);
     for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "wrist_nonfinite",
-                             "wrist_stale", "wrist_saturated", "sensor_repairs"}) {
+                             "wrist_stale", "wrist_saturated", "sensor_repairs", "estimate_fallback", "base_x",
+                             "base_y", "base_z"}) {
       columns.push_back(name);
     }
     for (const auto& name : c.plant->TraceColumns()) columns.push_back(name);
@@ -205,14 +207,24 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     const bool truth_needed = c.estimator->needs_ground_truth() || c.controller->needs_ground_truth();
     const double dt = 1.0 / config.control_rate;
     const long ticks = std::lround(config.duration * config.control_rate);
-    PlantStatus status = sim->AdvanceTo(0.0);
-    SensorSnapshot sensors = sim->Sense();
+    // One tick: the plant's raw readings, screened; the host's sensing (base, wrists, ZMP); the
+    // estimator behind the screen; the estimate gate; the controller (docs/architecture.md).
     SensorScreen screen;
-    screen.Repair(&sensors);
+    HostSensing host(info, c.plant->robot_model());
+    SensorSnapshot sensors;
+    auto sense = [&]() {
+      TakeRawReadings(sim->Sense(), &sensors);
+      screen.Repair(&sensors);
+      host.Update(&sensors);
+      screen.ScreenZmp(&sensors.zmp);
+    };
+    PlantStatus status = sim->AdvanceTo(0.0);
+    sense();
     std::unique_ptr<ComponentState> estimator_state = c.estimator->AllocateState();
     std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(sensors);
     std::vector<double> row, wrist_row;
-    PayloadEstimate estimate;
+    PayloadEstimate estimate, gated;
+    EstimateGateState gate;
     JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
     auto last_progress = wall_start;
 
@@ -221,8 +233,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       if (k > 0) {
         status = sim->AdvanceTo(t);
         if (!status.ok()) break;
-        sensors = sim->Sense();
-        screen.Repair(&sensors);
+        sense();
       }
       GroundTruth truth;
       const bool log_row = k % config.log.every == 0;
@@ -236,8 +247,9 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
                                                        " of the payload estimate from estimator " + config.estimator.type};
           break;
         }
+        gated = GateEstimate(config.estimate_gate, info.wrist_sensors.front(), t, estimate, &gate);
       }
-      c.controller->Update(ControllerInput{sensors, estimate, oracle}, *controller_state, &command);
+      c.controller->Update(ControllerInput{sensors, gated, oracle}, *controller_state, &command);
       if (const std::string bad = FirstNonFinite(command, info); !bad.empty()) {
         status = {Outcome::kNumericalFailure, t, "non-finite " + bad + " from controller " +
                                                      config.controller.type};
@@ -261,6 +273,8 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         for (long n : {counts.wrist_nonfinite, counts.wrist_stale, counts.wrist_saturated, counts.sensor_repairs}) {
           row.push_back(static_cast<double>(n));
         }
+        row.push_back(gate.fallback ? 1.0 : 0.0);
+        for (int i = 0; i < 3; ++i) row.push_back(sensors.base.position[i]);
         sim->AppendTrace(&row);
         c.estimator->AppendTrace(*estimator_state, &row);
         c.controller->AppendTrace(*controller_state, &row);

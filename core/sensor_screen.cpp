@@ -47,9 +47,11 @@ void SensorScreen::Repair(SensorSnapshot* s) {
   counts_.sensor_repairs += RepairEntries(s->imu.specific_force, imu_.specific_force, has_imu_);
   imu_.orientation = s->imu.orientation;
   has_imu_ = true;
+}
 
-  if (s->zmp.valid && !(s->zmp.position.allFinite() && std::isfinite(s->zmp.normal_force))) {
-    s->zmp.valid = false;
+void SensorScreen::ScreenZmp(Zmp* zmp) {
+  if (zmp->valid && !(zmp->position.allFinite() && std::isfinite(zmp->normal_force))) {
+    zmp->valid = false;
     ++counts_.zmp_invalid;
   }
 }

@@ -30,6 +30,9 @@ class SensorScreen {
   /// Repairs a snapshot's joint and IMU readings in place (see the file comment).
   void Repair(SensorSnapshot* s);
 
+  /// Marks the host's ZMP invalid when it is not finite (an F/T reading that was not), and counts it.
+  void ScreenZmp(Zmp* zmp);
+
   /// The verdict on a wrist sample; remembers its time to recognise the next one as stale.
   SampleVerdict Screen(const WristSample& s);
 

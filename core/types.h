@@ -86,14 +86,27 @@ struct PayloadEstimate {
   double confidence = 0.0;  ///< in [0, 1]: how much the estimator trusts this estimate
 };
 
-/// Everything a plant's sensors report at one control tick. No ground truth in here.
+/// Where the host believes the robot's root link is (core/host_sensing.h): its orientation from
+/// the IMU and the encoders, its position from the support foot, which stays where it was put.
+/// World frame: z = 0 on the floor, x and y where the root stood at the start.
+struct BaseEstimate {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< R_WR, root to world
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();      ///< root origin in the world [m]
+  int support_foot = -1;  ///< index into the model description's feet; -1 without a robot model
+  bool valid = false;     ///< false for a plant without a robot model
+};
+
+/// Everything a control tick sees at one instant. The plant fills the raw readings (t, joints,
+/// imu, force_torque); the host (core/host_sensing.h) fills base, zmp and wrists from them and the
+/// robot model. No ground truth in here.
 struct SensorSnapshot {
   double t = 0.0;
   JointState joints;
   ImuSample imu;
   std::vector<ForceTorqueSample> force_torque;  ///< one per sensor, order of PlantInfo
-  Zmp zmp;                                      ///< measured ZMP, foot masses compensated
-  std::vector<WristSample> wrists;              ///< one per wrist sensor, order of PlantInfo
+  BaseEstimate base;                            ///< host: floating-base estimate
+  Zmp zmp;                                      ///< host: measured ZMP, foot masses compensated
+  std::vector<WristSample> wrists;              ///< host: one per wrist sensor, order of PlantInfo
 
   /// The reading of a named F/T sensor; throws std::out_of_range if there is none.
   const ForceTorqueSample& ForceTorque(const std::string& name) const;
@@ -118,11 +131,20 @@ struct PayloadEventInfo {
   bool load = true;       ///< false: unload
 };
 
+/// An F/T sensor fixed in the world under the robot (a force plate, a load cell under a sole): it
+/// reads the floor's wrench on the robot, at its origin, in its axes.
+struct ForcePlate {
+  std::string sensor;  ///< name from PlantInfo::force_torque_sensors
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  ///< sensor axes in the world
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();      ///< sensor origin in the world [m]
+};
+
 /// Static facts about a plant, fixed when it is built.
 struct PlantInfo {
   std::vector<std::string> joint_names;           ///< actuated joints
   std::vector<std::string> force_torque_sensors;  ///< F/T sensor names
   std::vector<std::string> wrist_sensors;         ///< subset used for payload estimation
+  std::vector<ForcePlate> force_plates;           ///< sensors fixed in the world (the host's ZMP)
   Eigen::VectorXd initial_q;                      ///< initial posture, order of joint_names
   double gravity = 9.81;                          ///< magnitude [m/s²]
   std::vector<PayloadEventInfo> payload_events;   ///< in time order

@@ -7,76 +7,28 @@
 
 namespace counterpoise {
 
-RelativeVelocity CalcRelativeVelocity(const RobotDescription& robot, const std::vector<Pose>& poses, int link,
-                                      const Eigen::Vector3d& point, const Eigen::VectorXd& qd) {
-  RelativeVelocity v;
-  for (int l = link; l >= 0 && robot.links[l].parent_joint >= 0;) {
-    const int j = robot.links[l].parent_joint;
-    const JointDescription& joint = robot.joints[j];
-    if (joint.moves()) {
-      const int index = robot.FindActuated(joint.name);
-      CP_CHECK(index >= 0 && index < qd.size(), "a moving joint without a velocity: " + joint.name);
-      // The joint frame is the child frame at q = 0 and the motion keeps the axis, so the axis in
-      // root axes is the child's rotation times the axis, through the child's origin.
-      const Pose& child = poses[joint.child_link];
-      const Eigen::Vector3d z = child.rotation * joint.axis;
-      if (joint.type == JointType::kPrismatic) {
-        v.linear += z * qd[index];
-      } else {
-        v.angular += z * qd[index];
-        v.linear += z.cross(point - child.translation) * qd[index];
-      }
-    }
-    l = joint.parent_link;
-  }
-  return v;
-}
-
-RigidBodyInertia CalcDistalInertia(const RobotDescription& robot, int link, const Pose& sensor_in_link,
-                                   const Eigen::VectorXd& q) {
-  const std::vector<Pose> poses = CalcLinkPoses(robot, q);
-  const Pose world_to_sensor = (poses[link] * sensor_in_link).Inverse();
-  RigidBodyInertia total;
-  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    if (!IsInSubtree(robot, link, static_cast<int>(l)) || !robot.links[l].inertial) continue;
-    const LinkInertial& in = *robot.links[l].inertial;
-    total.mass += in.mass;
-    moment += in.mass * (world_to_sensor * (poses[l] * in.com));
-  }
-  if (total.mass <= 0) return total;
-  total.com = moment / total.mass;
-  for (std::size_t l = 0; l < robot.links.size(); ++l) {
-    if (!IsInSubtree(robot, link, static_cast<int>(l)) || !robot.links[l].inertial) continue;
-    const LinkInertial& in = *robot.links[l].inertial;
-    const Eigen::Matrix3d R = world_to_sensor.rotation * poses[l].rotation;
-    const Eigen::Vector3d d = world_to_sensor * (poses[l] * in.com) - total.com;
-    total.inertia += R * in.inertia * R.transpose() +
-                     in.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
-  }
-  return total;
-}
-
-WristSample WristKinematics::Update(double t, const Wrench& wrench, const JointState& joints, const ImuSample& imu) {
-  const RobotDescription& robot = *model_.robot;
-  const std::vector<Pose> poses = CalcLinkPoses(robot, joints.q);  // root at the origin
-  const Pose& imu_pose = poses[model_.imu_link];
+WristSample WristKinematics::Update(double t, const Wrench& wrench, const KinematicData& data,
+                                   const Eigen::VectorXd& qd, const ImuSample& imu) {
+  const KinematicModel& model = *model_.model;
+  const Pose& imu_pose = data.pose[model_.imu_link];
   const Eigen::Matrix3d R_WI = imu.orientation.toRotationMatrix();
-  const Eigen::Matrix3d R_WR = R_WI * imu_pose.rotation.transpose();
-  const Pose sensor = poses[model_.sensor_link] * model_.sensor_in_link;
+  const Pose sensor = data.pose[model_.sensor_link] * model_.sensor_in_link;
 
-  const RelativeVelocity v_s = CalcRelativeVelocity(robot, poses, model_.sensor_link, sensor.translation, joints.qd);
-  const RelativeVelocity v_i = CalcRelativeVelocity(robot, poses, model_.imu_link, imu_pose.translation, joints.qd);
+  Eigen::Matrix<double, 6, 1> v_s, v_i;
+  CalcPointJacobian(model, data, model_.sensor_link, model_.sensor_in_link.translation, &jacobian_);
+  v_s.noalias() = jacobian_ * qd;
+  CalcPointJacobian(model, data, model_.imu_link, Eigen::Vector3d::Zero(), &jacobian_);
+  v_i.noalias() = jacobian_ * qd;
   // The gyro measures the IMU link's angular velocity; take out the joints between it and the root.
-  const Eigen::Vector3d omega_root = R_WI * imu.angular_velocity - R_WR * v_i.angular;
+  const Eigen::Vector3d omega_root = R_WI * imu.angular_velocity - v_i.tail<3>();
   const Eigen::Vector3d g_world(0, 0, -model_.gravity);
 
   Tick now;
   now.t = t;
   now.wrench = wrench;
-  now.R_WS = R_WR * sensor.rotation;
-  now.omega = omega_root + R_WR * v_s.angular;
-  now.relvel = omega_root.cross(R_WR * (sensor.translation - imu_pose.translation)) + R_WR * (v_s.linear - v_i.linear);
+  now.R_WS = sensor.rotation;
+  now.omega = omega_root + v_s.tail<3>();
+  now.relvel = omega_root.cross(sensor.translation - imu_pose.translation) + v_s.head<3>() - v_i.head<3>();
   now.accel_imu = R_WI * imu.specific_force + g_world;
 
   // Derivatives at this tick from it and the two before (fewer at the start).

@@ -2,17 +2,23 @@
 
 namespace counterpoise {
 
+Wrench CalcFloorWrench(const AnkleSensorReading& a, const Eigen::Vector3d& gravity) {
+  const Eigen::Matrix3d& R = a.sensor_in_world.rotation;
+  const Eigen::Vector3d weight = a.foot_mass * gravity;
+  Wrench floor;
+  floor.force = R * a.wrench.force - weight;
+  floor.torque = R * a.wrench.torque - (a.foot_com - a.sensor_in_world.translation).cross(weight);
+  return floor;
+}
+
 Zmp CalcZmpFromAnkleSensors(const std::vector<AnkleSensorReading>& ankles,
                             const Eigen::Vector3d& gravity, double min_normal_force) {
   Eigen::Vector3d force = Eigen::Vector3d::Zero(), moment = Eigen::Vector3d::Zero();
   for (const auto& a : ankles) {
-    const Eigen::Matrix3d& R = a.sensor_in_world.rotation;
     const Eigen::Vector3d& p = a.sensor_in_world.translation;
-    const Eigen::Vector3d weight = a.foot_mass * gravity;
-    const Eigen::Vector3d f = R * a.wrench.force - weight;
-    const Eigen::Vector3d n = R * a.wrench.torque - (a.foot_com - p).cross(weight);
-    force += f;
-    moment += n + p.cross(f);
+    const Wrench floor = CalcFloorWrench(a, gravity);
+    force += floor.force;
+    moment += floor.torque + p.cross(floor.force);
   }
   Zmp zmp;
   zmp.normal_force = force.z();

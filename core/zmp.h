@@ -16,6 +16,10 @@ struct AnkleSensorReading {
   Eigen::Vector3d foot_com = Eigen::Vector3d::Zero();     ///< its CoM in the world [m]
 };
 
+/// The floor's wrench on one foot at rest, world axes, about the sensor origin: the sensor's
+/// reading (the foot's push on the leg) minus the foot's weight at its CoM.
+Wrench CalcFloorWrench(const AnkleSensorReading& ankle, const Eigen::Vector3d& gravity);
+
 /// ZMP on the floor z = 0 from the ankle sensors.
 ///
 /// With the feet at rest, the floor's wrench on each foot is the sensor's reading (the foot's

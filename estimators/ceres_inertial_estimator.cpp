@@ -499,9 +499,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
     mean.force /= n;
     mean.torque /= n;
     st.mass_com[0] = CalcStaticMass(mean.force, g / n);
-    const Eigen::Vector3d axis = mean.force.normalized();
-    const Eigen::Vector3d c = st.mass_com[0] > 0.05 ? Eigen::Vector3d(CalcStaticCom(mean) + axis * axis.dot(st.com_held))
-                                                    : PriorCentre(st);
+    const Eigen::Vector3d c = st.mass_com[0] > 0.05 ? CalcStaticCom(mean, st.com_held) : PriorCentre(st);
     for (int i = 0; i < 3; ++i) st.mass_com[1 + i] = c[i];
     std::fill(st.inertia, st.inertia + 6, 0.0);
     std::fill(st.bias, st.bias + 6, 0.0);

@@ -105,8 +105,7 @@ class StaticWrenchEstimator final : public PayloadEstimator {
     const Eigen::Vector3d down = total.normalized();
     if (e.mass >= config_.min_mass) {
       // Eq. 7 gives the part perpendicular to the force; the part along it comes from the prior.
-      const Eigen::Vector3d axis = mean_wrench.force.normalized();
-      e.com = CalcStaticCom(mean_wrench) + axis * axis.dot(config_.com_prior);
+      e.com = CalcStaticCom(mean_wrench, config_.com_prior);
       for (int i = 0; i < 3; ++i) e.com_observed[i] = std::abs(down[i]) < 0.1 ? 1 : 0;
     } else {
       e.com = config_.com_prior;

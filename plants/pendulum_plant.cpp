@@ -199,6 +199,9 @@ class PendulumPlant final : public Plant {
 
     info_.joint_names = {"ankle"};
     info_.force_torque_sensors = {"heel_load_cell", "toe_load_cell"};
+    // The load cells sit at heel and toe of a foot that stays on the floor at the origin.
+    info_.force_plates = {{"heel_load_cell", Eigen::Matrix3d::Identity(), Eigen::Vector3d(-half, 0, 0)},
+                          {"toe_load_cell", Eigen::Matrix3d::Identity(), Eigen::Vector3d(half, 0, 0)}};
     info_.initial_q = Eigen::VectorXd::Constant(1, config.initial_angle);
     info_.gravity = kGravity;
   }
@@ -326,18 +329,14 @@ SensorSnapshot PendulumSimulation::Sense() {
   const Contacts contacts = CalcContacts(state);
   const double heel = heel_noise_.Apply(contacts.heel);
   const double toe = toe_noise_.Apply(contacts.toe);
-  const double half = c.foot_length / 2;
-  for (auto [name, f, x] : {std::tuple{"heel_load_cell", heel, -half}, std::tuple{"toe_load_cell", toe, half}}) {
+  // Load cells read the floor's push on the foot (the host's ZMP: PlantInfo::force_plates).
+  for (auto [name, f] : {std::pair{"heel_load_cell", heel}, std::pair{"toe_load_cell", toe}}) {
     ForceTorqueSample sample;
     sample.sensor = name;
     sample.wrench.force = Eigen::Vector3d(0, 0, f);
+    sample.stamp = s.t;
     s.force_torque.push_back(sample);
-    (void)x;
   }
-  // The measured ZMP is in the foot's frame, taken as fixed on the floor at the origin.
-  s.zmp.normal_force = heel + toe;
-  s.zmp.valid = s.zmp.normal_force > 1.0;
-  if (s.zmp.valid) s.zmp.position = Eigen::Vector2d((toe - heel) * half / s.zmp.normal_force, 0);
 
   const SimTK::MobilizedBody& pole = plant_.pole();
   const SimTK::Rotation R = pole.getBodyRotation(state);

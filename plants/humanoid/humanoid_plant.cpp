@@ -12,9 +12,8 @@
 #include "core/model_description.h"
 #include "core/registry.h"
 #include "core/sensor_faults.h"
+#include "core/kinematics.h"
 #include "core/sensor_noise.h"
-#include "core/wrist_kinematics.h"
-#include "core/zmp.h"
 #include "plants/humanoid/stiction_contact.h"
 #include "plants/humanoid/time_stepper.h"
 #include "plants/timed_force.h"
@@ -243,6 +242,17 @@ struct CommandLayout {
   int t_start() const { return 4 * n; }
   int ramp() const { return 4 * n + 1; }
   int size() const { return 4 * n + 2; }
+
+  // How far the targets have ramped at time t, in [0, 1].
+  double Progress(const SimTK::Vector& cmd, double t) const {
+    const double r = cmd[ramp()];
+    return r > 0 ? std::clamp((t - cmd[t_start()]) / r, 0.0, 1.0) : 1.0;
+  }
+  // Joint i's position and velocity targets at ramp progress s.
+  double Q(const SimTK::Vector& cmd, int i, double s) const { return cmd[q_from() + i] + s * (cmd[q_to() + i] - cmd[q_from() + i]); }
+  double Qd(const SimTK::Vector& cmd, int i, double s) const {
+    return cmd[qd_from() + i] + s * (cmd[qd_to() + i] - cmd[qd_from() + i]);
+  }
 };
 
 class ServoForce : public SimTK::Force::Custom::Implementation {
@@ -255,12 +265,10 @@ class ServoForce : public SimTK::Force::Custom::Implementation {
     const SimTK::Vector& cmd = command_.getValue(state);
     const int n = static_cast<int>(joints_.size());
     const CommandLayout at{n};
-    const double ramp = cmd[at.ramp()];
-    const double s = ramp > 0 ? std::clamp((state.getTime() - cmd[at.t_start()]) / ramp, 0.0, 1.0) : 1.0;
+    const double s = at.Progress(cmd, state.getTime());
     for (int i = 0; i < n; ++i) {
       const ServoJoint& j = joints_[i];
-      const double q = cmd[at.q_from() + i] + s * (cmd[at.q_to() + i] - cmd[at.q_from() + i]);
-      const double qd = cmd[at.qd_from() + i] + s * (cmd[at.qd_to() + i] - cmd[at.qd_from() + i]);
+      const double q = at.Q(cmd, i, s), qd = at.Qd(cmd, i, s);
       const double tau = j.kp * (q - j.mobilizer.getOneQ(state, 0)) + j.kd * (qd - j.mobilizer.getOneU(state, 0));
       j.mobilizer.applyOneMobilityForce(state, 0, std::clamp(tau, -j.limit, j.limit), mobility_forces);
     }
@@ -337,7 +345,6 @@ struct Sensor {
 struct Foot {
   int link = -1;
   int sensor = -1;            // index into sensors_
-  double mass_below = 0.0;    // the foot's own mass below its sensor
   std::vector<int> spheres;   // indices into the contact element
   SimTK::MobilizedBody body;
 };
@@ -381,7 +388,6 @@ class HumanoidSimulation final : public PlantSimulation {
   double last_command_time_ = -1.0;
   SimTK::Vector_<SimTK::SpatialVec> reactions_;
   Eigen::Vector3d initial_feet_[2];
-  std::optional<WristKinematics> wrist_kinematics_;  // built at the first Sense()
 };
 
 class HumanoidPlant final : public Plant {
@@ -457,7 +463,6 @@ class HumanoidPlant final : public Plant {
       Foot foot;
       foot.link = robot.FindLink(f.link);
       foot.body = link_body_[foot.link];
-      foot.mass_below = CalcSubtreeMass(robot, foot.link);
       for (std::size_t s = 0; s < sensors_.size(); ++s) {
         if (sensors_[s].link == foot.link) foot.sensor = static_cast<int>(s);
       }
@@ -845,7 +850,6 @@ SensorSnapshot HumanoidSimulation::Sense() {
 
   // F/T sensors: the weld's reaction is what the parent applies to the distal link; the sensor
   // reports the opposite, the distal side's wrench on it, in its own axes.
-  std::vector<Pose> sensor_poses;
   for (std::size_t i = 0; i < plant_.sensors().size(); ++i) {
     const Sensor& sensor = plant_.sensors()[i];
     const SimTK::SpatialVec& reaction = reactions_[sensor.body.getMobilizedBodyIndex()];
@@ -867,21 +871,7 @@ SensorSnapshot HumanoidSimulation::Sense() {
     sample.stamp = force_flags.stale || torque_flags.stale ? delivered_stamp_[i] : s.t;
     delivered_stamp_[i] = sample.stamp;
     s.force_torque.push_back(sample);
-    sensor_poses.push_back(ToPose(X_GS));
   }
-
-  // Measured ZMP from the ankle sensors, each foot's own weight taken off.
-  std::vector<AnkleSensorReading> ankles;
-  for (const Foot& foot : plant_.feet()) {
-    if (foot.sensor < 0) continue;
-    AnkleSensorReading a;
-    a.wrench = s.force_torque[foot.sensor].wrench;
-    a.sensor_in_world = sensor_poses[foot.sensor];
-    a.foot_mass = foot.mass_below;
-    a.foot_com = ToEigen(foot.body.findMassCenterLocationInGround(state));
-    ankles.push_back(a);
-  }
-  s.zmp = CalcZmpFromAnkleSensors(ankles, Eigen::Vector3d(0, 0, -HumanoidPlant::kGravity));
 
   // Pelvis IMU.
   const SimTK::MobilizedBody& imu = plant_.imu();
@@ -897,26 +887,6 @@ SensorSnapshot HumanoidSimulation::Sense() {
   faults_.Apply(encoders + 2, s.t, s.imu.angular_velocity.data());
   faults_.Apply(encoders + 3, s.t, s.imu.specific_force.data());
 
-  // The payload hand's wrist sample: the wrench, and gravity in sensor axes from the IMU's
-  // orientation and the measured joint angles (forward kinematics of the robot description).
-  if (plant_.payload_sensor() >= 0) {
-    // The sensor frame's motion (a, ω, α) comes from the same measurements (core/wrist_kinematics.h).
-    if (!wrist_kinematics_) {
-      const Sensor& sensor = plant_.sensors()[plant_.payload_sensor()];
-      WristKinematicsModel model;
-      model.robot = &plant_.model().robot;
-      model.sensor_link = sensor.link;
-      model.sensor_in_link = ToPose(sensor.X_BS);
-      model.imu_link = plant_.imu_link();
-      model.gravity = HumanoidPlant::kGravity;
-      wrist_kinematics_.emplace(model);
-    }
-    // Central differences: the sample is the previous tick's (WristKinematics says why).
-    const ForceTorqueSample& ft = s.force_torque[plant_.payload_sensor()];
-    s.wrists.push_back(wrist_kinematics_->Update(s.t, ft.wrench, s.joints, s.imu));
-    s.wrists.back().saturated = ft.saturated;
-    s.wrists.back().t = ft.stamp;
-  }
   return s;
 }
 
@@ -946,12 +916,9 @@ void HumanoidSimulation::Command(const JointCommand& command) {
   // period: the targets stay continuous in time (no restart of the integrator), and the command
   // is fully applied one tick late, like a real robot's computation delay.
   const double ramp = hold ? t - last_command_time_ : 0.0;
-  const double s = command_[at.ramp()] > 0
-                       ? std::clamp((t - command_[at.t_start()]) / command_[at.ramp()], 0.0, 1.0)
-                       : 1.0;
+  const double s = at.Progress(command_, t);
   for (int i = 0; i < n; ++i) {
-    const double q_now = command_[at.q_from() + i] + s * (command_[at.q_to() + i] - command_[at.q_from() + i]);
-    const double qd_now = command_[at.qd_from() + i] + s * (command_[at.qd_to() + i] - command_[at.qd_from() + i]);
+    const double q_now = at.Q(command_, i, s), qd_now = at.Qd(command_, i, s);
     command_[at.q_from() + i] = hold ? q_now : command.q[i];
     command_[at.qd_from() + i] = hold ? qd_now : (command.qd.size() == n ? command.qd[i] : 0.0);
     command_[at.q_to() + i] = command.q[i];

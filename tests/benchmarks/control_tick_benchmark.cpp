@@ -1,11 +1,14 @@
 // One control tick, median of repetitions.
 //
 // BM_HumanoidControlTick: the tick of issue 5 on the default model — robot model update, estimator
-// update, CoM–ZMP law and resolver — over sensor snapshots recorded from the plant under the
+// update, CoM–ZMP law and resolver — over sensor snapshots (the host's sensing done) recorded from the plant under the
 // Fig. 6 controller while it holds a 1 kg object (loaded from 0.1 s to 0.2 s) (the virtual link of eq. 8–9 present), replayed
 // in a loop with time running on. The plant is not in the loop. Target: median ≤ 50 µs with
 // static_wrench and MECoM, no heap allocation inside the tick: the counter allocs_per_tick counts
 // every malloc (allocation_counter.h): 0 expected, the command written into one the host sized.
+// BM_HostSensingTick: the host's side of the same tick, before the estimator and after it — the
+// screen, the floating-base estimate, the wrist kinematics, the ZMP and the estimate gate — over the
+// same snapshots' raw readings; allocs_per_tick as above, 0 expected.
 // BM_CeresInertialPerTick: ceres_inertial's update alone over the same snapshots, at its own solve
 // rate (100 Hz by default, so one tick in ten solves): its mean cost per tick.
 // BM_PendulumControlTick: the example experiment's whole tick, plant included.
@@ -16,7 +19,9 @@
 #include <string>
 
 #include "../support/allocation_counter.h"
+#include "core/host_sensing.h"
 #include "core/runner.h"
+#include "core/sensor_screen.h"
 
 namespace counterpoise {
 namespace {
@@ -26,6 +31,10 @@ using testing::AllocationCounter;
 struct Recorded {
   Components c;
   std::unique_ptr<ComponentState> estimator_state, controller_state;
+  std::unique_ptr<HostSensing> host;
+  SensorScreen screen;
+  EstimateGateState gate;
+  EstimateGateConfig gate_config;
   std::vector<SensorSnapshot> snapshots;
   double t = 0.0;
 };
@@ -42,7 +51,11 @@ Recorded Record(const std::string& resolver, const std::string& estimator, int t
   r.c = BuildComponents(config);
   auto sim = r.c.plant->Start(RandomStreams(config.seed));
   sim->AdvanceTo(0.0);
+  r.host = std::make_unique<HostSensing>(r.c.plant->info(), r.c.plant->robot_model());
+  r.gate_config = config.estimate_gate;
   SensorSnapshot s = sim->Sense();
+  r.screen.Repair(&s);
+  r.host->Update(&s);
   r.estimator_state = r.c.estimator->AllocateState();
   r.controller_state = r.c.controller->AllocateState(s);
   const double dt = 1.0 / config.control_rate;
@@ -51,8 +64,11 @@ Recorded Record(const std::string& resolver, const std::string& estimator, int t
     if (k > 0) {
       if (!sim->AdvanceTo(k * dt).ok()) throw std::runtime_error("the plant failed while recording");
       s = sim->Sense();
+      r.screen.Repair(&s);
+      r.host->Update(&s);
     }
-    const PayloadEstimate e = r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state);
+    const PayloadEstimate e = GateEstimate(r.gate_config, "wrist_right", s.t,
+                                           r.c.estimator->Update({s.wrists.front(), nullptr}, *r.estimator_state), &r.gate);
     r.c.controller->Update({s, e, nullptr}, *r.controller_state, &command);
     sim->Command(command);
     if (k > ticks - keep) r.snapshots.push_back(s);
@@ -77,6 +93,7 @@ SensorSnapshot& Next(Recorded& r, std::size_t* k) {
   r.t += 1e-3;
   s.t = r.t;
   for (auto& w : s.wrists) w.t = r.t;
+  for (auto& f : s.force_torque) f.stamp = r.t;
   return s;
 }
 
@@ -101,6 +118,26 @@ BENCHMARK_CAPTURE(BM_HumanoidControlTick, mecom_static_wrench, std::string("meco
 BENCHMARK_CAPTURE(BM_HumanoidControlTick, whole_body_static_wrench, std::string("whole_body"), std::string("static_wrench"))
     ->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
 
+void BM_HostSensingTick(benchmark::State& bench) {
+  Recorded& r = Recording("mecom", "static_wrench");
+  std::size_t k = 0;
+  PayloadEstimate estimate;
+  estimate.valid = true;
+  AllocationCounter counter;
+  for (auto _ : bench) {
+    SensorSnapshot& s = Next(r, &k);
+    r.screen.Repair(&s);
+    r.host->Update(&s);
+    r.screen.ScreenZmp(&s.zmp);
+    benchmark::DoNotOptimize(GateEstimate(r.gate_config, "wrist_right", s.t, estimate, &r.gate));
+    benchmark::DoNotOptimize(s.zmp.position.data());
+  }
+  counter.Stop();
+  bench.counters["allocs_per_tick"] =
+      static_cast<double>(counter.count()) / static_cast<double>(std::max<benchmark::IterationCount>(1, bench.iterations()));
+}
+BENCHMARK(BM_HostSensingTick)->Unit(benchmark::kMicrosecond)->Repetitions(5)->ReportAggregatesOnly(true);
+
 void BM_CeresInertialPerTick(benchmark::State& bench) {
   Recorded& r = Recording("mecom", "ceres_inertial");
   std::size_t k = 0;
@@ -122,7 +159,9 @@ void BM_PendulumControlTick(benchmark::State& bench) {
   Components c = BuildComponents(config);
   RandomStreams random(config.seed);
   auto sim = c.plant->Start(random);
+  HostSensing host(c.plant->info(), c.plant->robot_model());
   SensorSnapshot sensors = sim->Sense();
+  host.Update(&sensors);
   auto estimator_state = c.estimator->AllocateState();
   auto controller_state = c.controller->AllocateState(sensors);
   JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
@@ -136,6 +175,7 @@ void BM_PendulumControlTick(benchmark::State& bench) {
       break;
     }
     sensors = sim->Sense();
+    host.Update(&sensors);
     PayloadEstimate estimate;
     if (!sensors.wrists.empty()) {
       estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), nullptr}, *estimator_state);

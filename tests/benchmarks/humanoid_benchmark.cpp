@@ -5,6 +5,7 @@
 #include <ctime>
 #include <filesystem>
 
+#include "core/host_sensing.h"
 #include "core/runner.h"
 
 namespace counterpoise {
@@ -82,13 +83,16 @@ void BM_ControlTick(benchmark::State& bench, const std::string& resolver, const 
               "estimator.type=" + estimator, "plant.simbody_humanoid.payloads=[]"});
   Components c = BuildComponents(config);
   auto sim = c.plant->Start(RandomStreams(1));
+  HostSensing host(c.plant->info(), c.plant->robot_model());
   SensorSnapshot s = sim->Sense();
+  host.Update(&s);
   auto controller_state = c.controller->AllocateState(s);
   JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
   auto estimator_state = c.estimator->AllocateState();
   for (int k = 1; k <= 20; ++k) {
     sim->AdvanceTo(k * 1e-3);
     s = sim->Sense();
+    host.Update(&s);
     c.controller->Update({s, PayloadEstimate{}, nullptr}, *controller_state, &command);
       sim->Command(command);
   }

@@ -104,7 +104,7 @@ void FuzzUrdf(const std::uint8_t* data, std::size_t size) {
   const Eigen::VectorXd q = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(robot.actuated.size()));
   const std::vector<Pose> poses = CalcLinkPoses(robot, q);
   Require(static_cast<int>(poses.size()) == links, "one pose per link");
-  CalcCenterOfMass(robot, poses);
+  CalcCenterOfMass(robot, q);
   for (int l = 0; l < links; ++l) CalcSubtreeMass(robot, l);
   const KinematicModel model(robot);
   KinematicData kinematics(model);

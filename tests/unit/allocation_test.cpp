@@ -1,4 +1,5 @@
-// The control tick allocates nothing on the heap once a run's state exists: robot model update,
+// The control tick allocates nothing on the heap once a run's state exists: the host's sensing
+// (screen, floating-base estimate, wrist kinematics, ZMP, estimate gate), robot model update,
 // static_wrench update, CoM–ZMP law and resolver (MECoM and the whole-body baseline).
 //
 // Its own executable: allocation_counter.h replaces malloc for the whole process.
@@ -11,7 +12,9 @@
 #include <vector>
 
 #include "allocation_counter.h"
+#include "core/host_sensing.h"
 #include "core/kinematics.h"
+#include "core/sensor_screen.h"
 #include "core/model_description.h"
 #include "core/runner.h"
 #include "core/zmp.h"
@@ -99,23 +102,40 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   Components c = BuildComponents(config);
   auto sim = c.plant->Start(RandomStreams(config.seed));
   ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
-  SensorSnapshot sensors = sim->Sense();
+  SensorScreen screen;
+  HostSensing host(c.plant->info(), c.plant->robot_model());
+  EstimateGateState gate;
+  SensorSnapshot sensors;
+  // The runner's order (core/runner.cpp): raw readings taken over, screened, the host's sensing.
+  auto sense = [&]() {
+    TakeRawReadings(sim->Sense(), &sensors);
+    AllocationCounter counter;
+    screen.Repair(&sensors);
+    host.Update(&sensors);
+    screen.ScreenZmp(&sensors.zmp);
+    counter.Stop();
+    return counter.count();
+  };
+  sense();
   auto estimator_state = c.estimator->AllocateState();
   auto controller_state = c.controller->AllocateState(sensors);
   const Eigen::Index n = sensors.joints.q.size();
   JointCommand command{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
-  long estimator_allocations = 0, controller_allocations = 0, ticks = 0, valid = 0;
+  long host_allocations = 0, estimator_allocations = 0, controller_allocations = 0, ticks = 0, valid = 0;
   std::string unexpected;
   for (int k = 0; k <= 200; ++k) {
     if (k > 0) {
       ASSERT_TRUE(sim->AdvanceTo(k * 1e-3).ok()) << "tick " << k;
-      sensors = sim->Sense();
+      const long n = sense();
+      host_allocations += n;
+      if (n > 0) unexpected += "\n  tick " + std::to_string(k) + ", host sensing: " + std::to_string(n);
     }
     const bool count = k >= 1;  // after the first tick
     PayloadEstimate estimate;
     {
       AllocationCounter counter;
       estimate = c.estimator->Update(EstimatorInput{sensors.wrists.front(), nullptr}, *estimator_state);
+      estimate = GateEstimate(config.estimate_gate, "wrist_right", k * 1e-3, estimate, &gate);
       counter.Stop();
       if (count) {
         estimator_allocations += counter.count();
@@ -136,6 +156,7 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
     sim->Command(command);
   }
   EXPECT_GT(valid, 50) << "the object was never estimated: the augmentation path went untested";
+  EXPECT_EQ(host_allocations, 0) << resolver << ": the host's sensing allocated" << unexpected;
   EXPECT_EQ(estimator_allocations, 0) << resolver << ": static_wrench allocated" << unexpected;
   EXPECT_EQ(controller_allocations, 0) << resolver << ": com_zmp allocated over " << ticks
                                        << " ticks; allocation sizes [bytes] per tick:" << unexpected;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/host_sensing.h"
 #include "core/random.h"
 #include "core/runner.h"
 #include "test_util.h"
@@ -81,9 +82,9 @@ TEST(BalanceController, Fig6HoldsOnJvrc1) {
             "JVRC-1");
 }
 
-// The controller with the paper's Fig. 6 config, fed one real snapshot of the standing humanoid
-// again and again at advancing times, and an estimate the test sets: the estimate timeout policy
-// alone, one tick at a time.
+// The host's estimate gate and the controller with the paper's Fig. 6 config, fed one real snapshot
+// of the standing humanoid (the host's sensing done) again and again at advancing times, and an
+// estimate the test sets: the estimate timeout policy alone, one tick at a time.
 class EstimateTimeout : public ::testing::Test {
  protected:
   void Build(const std::vector<std::string>& overrides) {
@@ -92,6 +93,9 @@ class EstimateTimeout : public ::testing::Test {
     auto sim = components_.plant->Start(RandomStreams(config.seed));
     ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
     snapshot_ = sim->Sense();
+    HostSensing host(components_.plant->info(), components_.plant->robot_model());
+    host.Update(&snapshot_);
+    gate_config_ = config.estimate_gate;
     state_ = components_.controller->AllocateState(snapshot_);
     const Eigen::Index n = snapshot_.joints.q.size();
     command_ = {Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
@@ -103,7 +107,8 @@ class EstimateTimeout : public ::testing::Test {
   };
   Tick Step(double t, const PayloadEstimate& estimate) {
     snapshot_.t = t;
-    components_.controller->Update(ControllerInput{snapshot_, estimate, nullptr}, *state_, &command_);
+    const PayloadEstimate gated = GateEstimate(gate_config_, "wrist_right", t, estimate, &gate_);
+    components_.controller->Update(ControllerInput{snapshot_, gated, nullptr}, *state_, &command_);
     std::vector<double> row;
     components_.controller->AppendTrace(*state_, &row);
     auto column = [&](const std::string& name) {
@@ -111,7 +116,7 @@ class EstimateTimeout : public ::testing::Test {
       EXPECT_NE(it, columns_.end()) << "no trace column " << name;
       return it == columns_.end() ? NAN : row[it - columns_.begin()];
     };
-    return {column("augment_mass"), column("augmentation_fallback"),
+    return {column("augment_mass"), gate_.fallback ? 1.0 : 0.0,
             std::hypot(column("feedforward_x"), column("feedforward_y"))};
   }
 
@@ -131,6 +136,8 @@ class EstimateTimeout : public ::testing::Test {
   }
 
   Components components_;
+  EstimateGateConfig gate_config_;
+  EstimateGateState gate_;
   SensorSnapshot snapshot_;
   std::unique_ptr<ComponentState> state_;
   JointCommand command_;
@@ -166,9 +173,9 @@ TEST_F(EstimateTimeout, HoldsThenFallsBackOncePerEpisodeAndResumes) {
     ASSERT_EQ(tick.feedforward, 0.0) << "a fallback or a resumption is not a change of load";
   }
   const std::string out = ::testing::internal::GetCapturedStdout();
-  EXPECT_EQ(Count(out, "augmentation off"), 2) << out;
-  EXPECT_EQ(Count(out, "augmentation on"), 1) << out;
-  EXPECT_EQ(Count(out, "com_zmp: no valid payload estimate since t = 2.000 s; augmentation off (estimate_timeout 1 s)"), 1) << out;
+  EXPECT_EQ(Count(out, "estimate given up"), 2) << out;
+  EXPECT_EQ(Count(out, "valid payload estimate again"), 1) << out;
+  EXPECT_EQ(Count(out, "wrist_right: no valid payload estimate since t = 2.000 s; estimate given up (estimate_gate.timeout 1 s)"), 1) << out;
   EXPECT_EQ(Count(out, "since t = 5.000 s"), 1) << out;
   EXPECT_EQ(Count(out, "valid payload estimate again at t = 4.000 s"), 1) << out;
 }
@@ -176,7 +183,7 @@ TEST_F(EstimateTimeout, HoldsThenFallsBackOncePerEpisodeAndResumes) {
 // An estimator that never had a valid estimate has nothing to fall back from; with
 // augmentation_time_constant the virtual link fades out through the lag instead of vanishing.
 TEST_F(EstimateTimeout, NeverValidIsNoFallbackAndTheLagFadesTheLinkOut) {
-  Build({"controller.com_zmp.estimate_timeout=0.5", "controller.com_zmp.augmentation_time_constant=0.2"});
+  Build({"estimate_gate.timeout=0.5", "controller.com_zmp.augmentation_time_constant=0.2"});
   ::testing::internal::CaptureStdout();
   for (long k = 0; k <= 1000; ++k) EXPECT_EQ(Step(k * 0.001, Estimate(2.0, false)).fallback, 0.0);
   double mass_at_fallback = NAN, later = NAN;
@@ -193,7 +200,7 @@ TEST_F(EstimateTimeout, NeverValidIsNoFallbackAndTheLagFadesTheLinkOut) {
     if (k == 2701) later = tick.augment_mass;  // one time constant later
   }
   const std::string out = ::testing::internal::GetCapturedStdout();
-  EXPECT_EQ(Count(out, "augmentation off (estimate_timeout 0.5 s)"), 1) << out;
+  EXPECT_EQ(Count(out, "estimate given up (estimate_gate.timeout 0.5 s)"), 1) << out;
   EXPECT_GT(mass_at_fallback, 1.9) << "the lag had reached the estimate before the fallback";
   // Discrete first-order lag: 200 ticks of (1 − 1 ms / 0.2 s), e^−1 to within 0.3 %.
   EXPECT_NEAR(later, mass_at_fallback * std::pow(1.0 - 0.001 / 0.2, 200), 1e-9) << "one time constant into the fade-out";

@@ -140,8 +140,10 @@ TEST(PayloadMath, TareMeasuresTheMeanOverItsDuration) {
 TEST(WristKinematics, MatchesFiniteDifferencesOfTheSensorPose) {
   const RobotModel model = LoadRobotModel("mahru");
   const RobotDescription& robot = model.robot;
+  const KinematicModel km(robot);
+  KinematicData rooted(km), data(km);
   WristKinematicsModel wk;
-  wk.robot = &robot;
+  wk.model = &km;
   wk.sensor_link = robot.FindLink("r_hand");
   wk.imu_link = robot.FindLink(model.description.pelvis_link);
   const Eigen::VectorXd q0 = InitialPosture(model);
@@ -178,7 +180,12 @@ TEST(WristKinematics, MatchesFiniteDifferencesOfTheSensorPose) {
     imu.orientation = Eigen::Quaterniond(R_world_pelvis(t));
     imu.angular_velocity = R_world_pelvis(t).transpose() * (rate * axis);
     imu.specific_force = R_world_pelvis(t).transpose() * Eigen::Vector3d(0, 0, 9.81);
-    s = kinematics.Update(t, Wrench{}, joints, imu);
+    // The base as the host estimates it: oriented by the IMU (its position does not matter here).
+    UpdateKinematics(km, joints.q, Pose(), &rooted);
+    Pose base;
+    base.rotation = R_world_pelvis(t) * rooted.pose[wk.imu_link].rotation.transpose();
+    UpdateKinematics(km, joints.q, base, &data);
+    s = kinematics.Update(t, Wrench{}, data, joints.qd, imu);
   }
   const double h = 1e-4;
   const Pose p0 = pose_at(t_check), pp = pose_at(t_check + h), pm = pose_at(t_check - h);

@@ -183,6 +183,7 @@ TEST(SensorScreen, NonFiniteJointAndImuReadingsAreReplacedByTheLastFiniteOnes) {
   bad.imu.orientation.coeffs()[0] = std::nan("");
   bad.zmp.position.x() = std::nan("");
   screen.Repair(&bad);
+  screen.ScreenZmp(&bad.zmp);
   EXPECT_EQ(bad.joints.q[1], 0.2);
   EXPECT_EQ(bad.imu.angular_velocity[2], 0.03);
   EXPECT_TRUE(bad.imu.orientation.coeffs().allFinite());
@@ -298,7 +299,7 @@ TEST(Faults, CeresInertialRidesOutABumpOnTheBasket) {
 }
 
 // While the wrist sensor is saturated there is no estimate: the controller holds the last one,
-// then after estimate_timeout gives augmentation up, and takes it up again when the sensor is back.
+// then after the host's estimate_gate.timeout gives augmentation up, and takes it up again when the sensor is back.
 TEST(Faults, ASaturatedSensorInvalidatesTheEstimateAndTheControllerFallsBack) {
   const FaultRun run = RunYaml(HumanoidYaml("static_wrench",
                                         "{saturation: [{sensor: wrist_right.force, start: 3, duration: 2.5, range: 15}]}", 8.0),
@@ -306,7 +307,7 @@ TEST(Faults, ASaturatedSensorInvalidatesTheEstimateAndTheControllerFallsBack) {
   EXPECT_EQ(run.summary.outcome, Outcome::kCompleted) << run.summary.message;
   EXPECT_EQ(run.metrics["wrist_samples_saturated"].get<int>(), 2500);
   const int t = run.trace.Column("t"), valid = run.trace.Column("est_valid"),
-            mass = run.trace.Column("ctrl_augment_mass"), fallback = run.trace.Column("ctrl_augmentation_fallback");
+            mass = run.trace.Column("ctrl_augment_mass"), fallback = run.trace.Column("estimate_fallback");
   for (const auto& r : run.trace.rows) {
     const double time = r[t];
     if (time >= 3.0 && time < 5.5) {
@@ -325,7 +326,7 @@ TEST(Faults, ASaturatedSensorInvalidatesTheEstimateAndTheControllerFallsBack) {
   }
   std::string warnings;
   for (const auto& w : run.manifest["warnings"]) warnings += w.get<std::string>() + "\n";
-  EXPECT_THAT(warnings, HasSubstr("augmentation off")) << run.manifest.dump(2);
+  EXPECT_THAT(warnings, HasSubstr("estimate given up")) << run.manifest.dump(2);
   // Without the virtual link the controller works as in Fig. 5 and the body drifts, but stands.
   EXPECT_LE(run.metrics["com_deviation_max_m"].get<double>(), 0.03);
 }

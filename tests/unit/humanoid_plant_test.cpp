@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/host_sensing.h"
+#include "core/kinematics.h"
 #include "core/model_description.h"
 #include "core/runner.h"
 #include "test_util.h"
@@ -81,6 +83,48 @@ TEST(HumanoidPlant, StandingWeightAndZmpOnJvrc1) {
   CheckStandingWeightAndZmp("jvrc1", kJvrc1);
 }
 
+// The host's ZMP — the ankle F/T readings through the robot model at the measured joint angles and
+// the floating-base estimate, no simulator pose in it — against the simulator's own, from the
+// contact forces: with the noise off they agree to 0.1 mm in steady state, standing and holding a
+// load. The base estimate itself lies where the simulator has the pelvis, to the same 0.1 mm.
+void CheckHostZmpAgainstTruth(const std::string& model_name, const std::string& model_path) {
+  const std::string load = "    payloads: [{time: 0.5, name: box, mass: 2.0, action: load, duration: 0.3}]\n";
+  for (const std::string& payloads : {std::string(), load}) {
+    const std::string what = model_name + (payloads.empty() ? ", standing" : ", holding 2 kg");
+    const RunResult run = RunYaml(HumanoidYaml(model_path, 3.0, payloads));
+    ASSERT_EQ(run.summary.outcome, Outcome::kCompleted) << what << ": " << run.summary.message;
+    double zmp_error = 0, base_error = 0, worst_t = 0;
+    std::size_t rows = 0;
+    for (std::size_t r = 0; r < run.trace.rows.size(); ++r) {
+      const double t = run.trace.At(r, "t");
+      if (t < 2.0) continue;  // settled: the load is in the basket since 0.8 s
+      ++rows;
+      const double e = std::hypot(run.trace.At(r, "zmp_x") - run.trace.At(r, "true_zmp_x"),
+                                  run.trace.At(r, "zmp_y") - run.trace.At(r, "true_zmp_y"));
+      if (e > zmp_error) {
+        zmp_error = e;
+        worst_t = t;
+      }
+      for (const char* axis : {"x", "y", "z"}) {
+        base_error = std::max(base_error, std::abs(run.trace.At(r, std::string("base_") + axis) -
+                                                   run.trace.At(r, std::string("true_pelvis_") + axis)));
+      }
+    }
+    ASSERT_GT(rows, 50u) << what;
+    EXPECT_LT(zmp_error, 1e-4) << what << ": host ZMP differs from the true ZMP by " << zmp_error * 1000
+                               << " mm at t = " << worst_t << " s";
+    EXPECT_LT(base_error, 1e-4) << what << ": base estimate differs from the true pelvis by "
+                                << base_error * 1000 << " mm";
+  }
+}
+
+TEST(HumanoidPlant, HostZmpMatchesTheTrueZmpOnMahru) { CheckHostZmpAgainstTruth("mahru", "mahru"); }
+
+TEST(HumanoidPlant, HostZmpMatchesTheTrueZmpOnJvrc1) {
+  SKIP_WITHOUT_JVRC1();
+  CheckHostZmpAgainstTruth("jvrc1", kJvrc1);
+}
+
 // A static payload's wrist reading is m·g and r × m·g in the sensor frame, plus the known mass
 // beyond the sensor (hand and basket), computed here from the robot description alone.
 TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
@@ -94,7 +138,9 @@ TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
   Components c = BuildComponents(config);
   auto sim = c.plant->Start(RandomStreams(1));
   ASSERT_TRUE(sim->AdvanceTo(3.0).ok());
-  const SensorSnapshot s = sim->Sense();
+  SensorSnapshot s = sim->Sense();
+  HostSensing host(c.plant->info(), c.plant->robot_model());
+  host.Update(&s);
   const GroundTruth truth = sim->Truth();
   ASSERT_EQ(s.wrists.size(), 1u);
   const WristSample& wrist = s.wrists.front();
@@ -140,7 +186,7 @@ TEST(HumanoidPlant, Fig4NoControlMatchesTheStaticPrediction) {
   const RobotModel model = LoadRobotModel("mahru");
   const Eigen::VectorXd q = InitialPosture(model);
   const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
-  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
+  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, q, CalcStandingRootPose(model, q));
   const Pose basket = poses[model.robot.FindLink(model.description.payload_hand.link)];
   const Eigen::Vector2d u(metrics["load_direction"][0].get<double>(), metrics["load_direction"][1].get<double>());
   const YAML::Node payloads = config.resolved["plant"]["simbody_humanoid"]["payloads"];
@@ -198,7 +244,7 @@ TEST(HumanoidPlant, TipsOverAboveTheStaticTippingForceOnly) {
   const RobotModel model = LoadRobotModel("mahru");
   const Eigen::VectorXd q = InitialPosture(model);
   const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
-  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
+  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, q, CalcStandingRootPose(model, q));
   double edge = -1e9;  // the left-most sole point: the robot is pushed toward +y
   for (const auto& foot : model.description.feet) {
     const Pose& pose = poses[model.robot.FindLink(foot.link)];

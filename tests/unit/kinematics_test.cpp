@@ -39,6 +39,41 @@ Pose RandomBase(std::mt19937_64* rng) {
   return Pose::FromXyzRpy(Eigen::Vector3d(n(*rng), n(*rng), n(*rng)), Eigen::Vector3d(n(*rng), n(*rng), n(*rng)));
 }
 
+// The URDF's own rule, X_child = X_parent · origin · motion(q), link by link in the joint order,
+// and the CoM as Σ m_i·(R_i·c_i + p_i) / Σ m_i: written here independently of the model.
+std::vector<Pose> UrdfLinkPoses(const RobotDescription& robot, const Eigen::VectorXd& q, const Pose& base) {
+  std::vector<Pose> poses(robot.links.size());
+  std::vector<bool> done(robot.links.size(), false);
+  poses[robot.root_link] = base;
+  done[robot.root_link] = true;
+  for (bool progress = true; progress;) {
+    progress = false;
+    for (const JointDescription& joint : robot.joints) {
+      if (done[joint.child_link] || !done[joint.parent_link]) continue;
+      Pose motion;
+      const int a = robot.FindActuated(joint.name);
+      if (joint.type == JointType::kPrismatic) motion.translation = q[a] * joint.axis.normalized();
+      if (joint.type == JointType::kRevolute || joint.type == JointType::kContinuous) {
+        motion.rotation = Eigen::AngleAxisd(q[a], joint.axis.normalized()).toRotationMatrix();
+      }
+      poses[joint.child_link] = poses[joint.parent_link] * joint.origin * motion;
+      done[joint.child_link] = progress = true;
+    }
+  }
+  return poses;
+}
+
+Eigen::Vector3d UrdfCenterOfMass(const RobotDescription& robot, const std::vector<Pose>& poses) {
+  double mass = 0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  for (std::size_t l = 0; l < robot.links.size(); ++l) {
+    if (!robot.links[l].inertial) continue;
+    mass += robot.links[l].inertial->mass;
+    moment += robot.links[l].inertial->mass * (poses[l] * robot.links[l].inertial->com);
+  }
+  return moment / mass;
+}
+
 TEST(Kinematics, ForwardKinematicsAgreesWithTheDescription) {
   for (const auto& name : Models()) {
     const RobotModel model = LoadRobotModel(name);
@@ -50,12 +85,12 @@ TEST(Kinematics, ForwardKinematicsAgreesWithTheDescription) {
       const Pose base = RandomBase(&rng);
       UpdateKinematics(km, q, base, &data);
       UpdateCenterOfMass(km, {}, &data);
-      const auto poses = CalcLinkPoses(model.robot, q, base);
+      const auto poses = UrdfLinkPoses(model.robot, q, base);
       for (std::size_t l = 0; l < poses.size(); ++l) {
         ASSERT_LT((poses[l].translation - data.pose[l].translation).norm(), 1e-12) << name << " link " << l;
         ASSERT_LT((poses[l].rotation - data.pose[l].rotation).norm(), 1e-12) << name << " link " << l;
       }
-      EXPECT_LT((CalcCenterOfMass(model.robot, poses) - data.com).norm(), 1e-12) << name;
+      EXPECT_LT((UrdfCenterOfMass(model.robot, poses) - data.com).norm(), 1e-12) << name;
       EXPECT_NEAR(data.mass, model.robot.TotalMass(), 1e-12);
     }
   }

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/kinematics.h"
 #include "test_util.h"
 
 namespace counterpoise {
@@ -88,7 +89,7 @@ Standing Stand(const RobotModel& model) {
   Standing s;
   s.q = InitialPosture(model);
   s.poses = CalcLinkPoses(model.robot, s.q, CalcStandingRootPose(model, s.q));
-  s.com = CalcCenterOfMass(model.robot, s.poses);
+  s.com = CalcCenterOfMass(model.robot, s.q, CalcStandingRootPose(model, s.q));
   for (const auto& foot : model.description.feet) {
     const Pose& pose = s.poses[model.robot.FindLink(foot.link)];
     for (const auto& p : foot.sole_points) {
@@ -117,7 +118,7 @@ Eigen::Vector3d ComWithPayload(const RobotModel& model, const Eigen::VectorXd& q
   augmented.links.push_back(payload);
   augmented.links[holder].child_joints.push_back(payload.parent_joint);
   augmented.joints.push_back(weld);
-  return CalcCenterOfMass(augmented, CalcLinkPoses(augmented, q, root));
+  return CalcCenterOfMass(augmented, q, root);
 }
 
 TEST(ModelDescription, GlobMatchesStarsAndQuestionMarks) {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "core/errors.h"
+#include "core/kinematics.h"
 #include "test_util.h"
 
 namespace counterpoise {
@@ -284,7 +285,7 @@ TEST(RobotDescription, ForwardKinematicsMatchesHandComputation) {
   EXPECT_TRUE((poses[robot.FindLink("tool")].rotation * Eigen::Vector3d::UnitX()).isApprox(Eigen::Vector3d::UnitY(), 1e-12));
 
   // CoM: 2 kg at l1's (0.5, 0, 0) -> (1, 2.5, 1); 1 kg at l2's (0, 0, -0.2) -> (1, 3.3, 0.8).
-  const Eigen::Vector3d com = CalcCenterOfMass(robot, poses);
+  const Eigen::Vector3d com = CalcCenterOfMass(robot, q, root);
   const Eigen::Vector3d expected = (2.0 * Eigen::Vector3d(1, 2.5, 1) + 1.0 * Eigen::Vector3d(1, 3.3, 0.8)) / 3.0;
   EXPECT_TRUE(com.isApprox(expected, 1e-12)) << com.transpose() << " vs " << expected.transpose();
   EXPECT_DOUBLE_EQ(robot.TotalMass(), 3.0);

@@ -104,12 +104,6 @@ class RlsEstimator final : public counterpoise::PayloadEstimator {
   }
 
  private:
-  static Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-    Eigen::Matrix3d m;
-    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-    return m;
-  }
-
   void Reset(State& st) const {
     st.P = Eigen::Matrix4d::Identity() * config_.initial_std * config_.initial_std;
     st.theta.setZero();
