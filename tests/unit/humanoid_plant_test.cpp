@@ -86,14 +86,15 @@ TEST(HumanoidPlant, StandingWeightAndZmpOnJvrc1) {
 // The host's ZMP — the ankle F/T readings through the robot model at the measured joint angles and
 // the floating-base estimate, no simulator pose in it — against the simulator's own, from the
 // contact forces: with the noise off they agree to 0.1 mm in steady state, standing and holding a
-// load. The base estimate itself lies where the simulator has the pelvis, to the same 0.1 mm.
+// load. The base estimate itself lies where the simulator has the pelvis, horizontally to the same
+// 0.1 mm, vertically but for the soles' sinking into the floor.
 void CheckHostZmpAgainstTruth(const std::string& model_name, const std::string& model_path) {
   const std::string load = "    payloads: [{time: 0.5, name: box, mass: 2.0, action: load, duration: 0.3}]\n";
   for (const std::string& payloads : {std::string(), load}) {
     const std::string what = model_name + (payloads.empty() ? ", standing" : ", holding 2 kg");
     const RunResult run = RunYaml(HumanoidYaml(model_path, 3.0, payloads));
     ASSERT_EQ(run.summary.outcome, Outcome::kCompleted) << what << ": " << run.summary.message;
-    double zmp_error = 0, base_error = 0, worst_t = 0;
+    double zmp_error = 0, base_error = 0, sink = 0, worst_t = 0;
     std::size_t rows = 0;
     for (std::size_t r = 0; r < run.trace.rows.size(); ++r) {
       const double t = run.trace.At(r, "t");
@@ -105,16 +106,21 @@ void CheckHostZmpAgainstTruth(const std::string& model_name, const std::string& 
         zmp_error = e;
         worst_t = t;
       }
-      for (const char* axis : {"x", "y", "z"}) {
+      for (const char* axis : {"x", "y"}) {
         base_error = std::max(base_error, std::abs(run.trace.At(r, std::string("base_") + axis) -
                                                    run.trace.At(r, std::string("true_pelvis_") + axis)));
       }
+      sink = std::max(sink, run.trace.At(r, "base_z") - run.trace.At(r, "true_pelvis_z"));
     }
     ASSERT_GT(rows, 50u) << what;
     EXPECT_LT(zmp_error, 1e-4) << what << ": host ZMP differs from the true ZMP by " << zmp_error * 1000
                                << " mm at t = " << worst_t << " s";
-    EXPECT_LT(base_error, 1e-4) << what << ": base estimate differs from the true pelvis by "
+    EXPECT_LT(base_error, 1e-4) << what << ": base estimate differs horizontally from the true pelvis by "
                                 << base_error * 1000 << " mm";
+    // The host puts the soles on z = 0; the simulator's soles sink into the hard floor by the
+    // contact's compression, well under a millimetre (HardFloor).
+    EXPECT_GE(sink, 0.0) << what;
+    EXPECT_LT(sink, 1e-3) << what << ": base estimate " << sink * 1000 << " mm above the true pelvis";
   }
 }
 
