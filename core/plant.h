@@ -28,7 +28,7 @@ struct PlantStatus {
 /// One run of a plant: its per-run state (integrator, simulation state, sensor noise streams).
 ///
 /// The runner calls, once per control tick at t_k = k / control_rate:
-///   AdvanceTo(t_k); Sense(); ...estimator and controller...; Command(cmd);
+///   AdvanceTo(t_k); Sense(); ...host sensing, estimator and controller...; Command(cmd);
 /// How the plant gets to t_k is its own business: it may stop there, or integrate past it and
 /// sample its sensors from dense output; a command may take effect at once or one tick late, as on
 /// a real robot. Sense() and Truth() describe the plant at time().
@@ -42,7 +42,9 @@ class PlantSimulation {
   /// that is not ok(); the runner then ends the run with that outcome.
   virtual PlantStatus AdvanceTo(double t) = 0;
 
-  /// Sensor readings at time(), noise included.
+  /// Raw sensor readings at time(), noise included: t, joints, imu and force_torque (every F/T
+  /// sensor in its own frame, with its time stamp). A plant leaves base, zmp and wrists alone: the
+  /// host computes them from these readings and the robot model (core/host_sensing.h).
   virtual SensorSnapshot Sense() = 0;
 
   /// New servo targets, from time() on (or as the plant's actuation model says).

@@ -131,6 +131,66 @@ TEST(HumanoidPlant, HostZmpMatchesTheTrueZmpOnJvrc1) {
   CheckHostZmpAgainstTruth("jvrc1", kJvrc1);
 }
 
+// The floating-base estimate hands over to the other foot when the floor stops carrying the support
+// foot (its ankle sensor then reads the hanging foot's own weight), anchored where the estimate
+// puts that foot: the base does not move; loaded again, the old foot does not take over back.
+TEST(HostSensing, ReanchorsWhenTheSupportFootChanges) {
+  const auto dir = testing::FreshDir("support");
+  testing::WriteText(dir / "exp.yaml", HumanoidYaml("mahru", 1.0));
+  Components c = BuildComponents(LoadExperiment((dir / "exp.yaml").string(), {}));
+  auto sim = c.plant->Start(RandomStreams(1));
+  ASSERT_TRUE(sim->AdvanceTo(0.5).ok());
+  const SensorSnapshot raw = sim->Sense();
+  HostSensing host(c.plant->info(), c.plant->robot_model());
+  SensorSnapshot s = raw;
+  host.Update(&s);
+  const int first = s.base.support_foot;
+  ASSERT_GE(first, 0);
+  const BaseEstimate before = s.base;
+  const RobotModel& model = *c.plant->robot_model();
+  const int other = 1 - first;
+  // Which F/T sensor each foot has, by its link.
+  auto foot_sensor = [&](int foot) {
+    const std::string& link = model.description.feet[foot].link;
+    for (const auto& d : model.description.sensors) {
+      if (d.link == link) {
+        const auto& names = c.plant->info().force_torque_sensors;
+        return static_cast<int>(std::find(names.begin(), names.end(), d.name) - names.begin());
+      }
+    }
+    return -1;
+  };
+  const int lifted = foot_sensor(first), carrying = foot_sensor(other);
+  ASSERT_GE(lifted, 0);
+  ASSERT_GE(carrying, 0);
+  // The lifted foot hangs from its sensor: m_f·g, in the sensor's axes (from the estimate's pose).
+  const int foot_link = model.robot.FindLink(model.description.feet[first].link);
+  const double m_f = CalcSubtreeMass(model.robot, foot_link);
+  Pose base;
+  base.rotation = before.rotation;
+  base.translation = before.position;
+  Eigen::Matrix3d R_WS = CalcLinkPoses(model.robot, raw.joints.q, base)[foot_link].rotation;
+  for (const auto& d : model.description.sensors) {
+    if (d.link == model.description.feet[first].link) R_WS = R_WS * Pose::FromXyzRpy(d.position, d.rpy).rotation;
+  }
+  SensorSnapshot step = raw;
+  step.t += 0.001;
+  step.force_torque[lifted].wrench.force = R_WS.transpose() * Eigen::Vector3d(0, 0, -m_f * 9.81);
+  step.force_torque[lifted].wrench.torque.setZero();
+  TakeRawReadings(SensorSnapshot(step), &s);
+  host.Update(&s);
+  EXPECT_EQ(s.base.support_foot, other);
+  EXPECT_LT((s.base.position - before.position).norm(), 1e-12) << "the base moved at the hand-over";
+  EXPECT_LT(host.foot_normal_forces()[first], 1.0) << "the lifted foot carries nothing";
+  // Both feet loaded again: the new support foot stays.
+  SensorSnapshot back = raw;
+  back.t = step.t + 0.001;
+  TakeRawReadings(std::move(back), &s);
+  host.Update(&s);
+  EXPECT_EQ(s.base.support_foot, other);
+  EXPECT_LT((s.base.position - before.position).norm(), 1e-12);
+}
+
 // A static payload's wrist reading is m·g and r × m·g in the sensor frame, plus the known mass
 // beyond the sensor (hand and basket), computed here from the robot description alone.
 TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
