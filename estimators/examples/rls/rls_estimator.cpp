@@ -11,10 +11,12 @@
 
 #include "core/payload_math.h"
 #include "core/registry.h"
+#include "core/spatial.h"
 
 namespace {
 
 using counterpoise::Doc;
+using counterpoise::Skew;
 
 struct RlsConfig {
   double forgetting = 0.999;
