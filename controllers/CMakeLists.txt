@@ -3,4 +3,3 @@ counterpoise_add_plugin(counterpoise_controllers KIND controller SOURCES
   com_zmp.cpp
   hold_posture.cpp)
 counterpoise_add_builtin_component(counterpoise_controllers)
-target_link_libraries(counterpoise_controllers PRIVATE spdlog::spdlog)

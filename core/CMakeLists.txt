@@ -34,11 +34,14 @@ counterpoise_add_layer(counterpoise_model model
 # urdfdom's structure is read with the TinyXML it is built on (for document order and line numbers).
 target_link_libraries(counterpoise_model PUBLIC counterpoise_core PRIVATE counterpoise_urdfdom tinyxml)
 
-# Sensing on the host side: screening and injected faults.
+# Sensing on the host side: screening, injected faults, and what the host computes from the raw
+# readings with the robot model (floating base, wrist kinematics, ZMP, the estimate gate).
 counterpoise_add_layer(counterpoise_sensing sensing
+  sensing/host_sensing.cpp
   sensing/sensor_faults.cpp
   sensing/sensor_screen.cpp)
-target_link_libraries(counterpoise_sensing PUBLIC counterpoise_model)
+# spdlog compiled, as everywhere in the process: one default logger, whose warnings the runner keeps.
+target_link_libraries(counterpoise_sensing PUBLIC counterpoise_model PRIVATE spdlog::spdlog)
 
 # Experiments: the experiment file, the runner, result folders, traces, metrics, estimator logs.
 counterpoise_add_layer(counterpoise_experiment experiment

@@ -11,6 +11,7 @@
 
 #include "core/framework/config.h"
 #include "core/framework/registry.h"
+#include "core/sensing/host_sensing.h"
 
 namespace counterpoise {
 
@@ -45,6 +46,7 @@ struct ExperimentConfig {
   ComponentChoice<PayloadEstimator> estimator;
   ComponentChoice<BalanceController> controller;
   LogConfig log;
+  EstimateGateConfig estimate_gate;
 
   std::string source_file;  ///< the file it came from, as given
   std::shared_ptr<const ConfigSource> source;  ///< the file and the overrides, for messages

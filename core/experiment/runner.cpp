@@ -19,6 +19,7 @@
 #include "core/experiment/result_folder.h"
 #include "core/sensing/sensor_screen.h"
 #include "core/experiment/trace.h"
+#include "core/sensing/host_sensing.h"
 
 namespace counterpoise {
 
@@ -195,7 +196,8 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     std::vector<std::string> columns = {"t", "zmp_x", "zmp_y", "zmp_fz"};
     for (const auto& joint : info.joint_names) columns.push_back("q_" + joint);
     for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "wrist_nonfinite",
-                             "wrist_stale", "wrist_saturated", "sensor_repairs"}) {
+                             "wrist_stale", "wrist_saturated", "sensor_repairs", "estimate_fallback", "base_x",
+                             "base_y", "base_z"}) {
       columns.push_back(name);
     }
     for (const auto& name : c.plant->TraceColumns()) columns.push_back(name);
@@ -203,7 +205,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     for (const auto& name : c.controller->TraceColumns()) columns.push_back("ctrl_" + name);
     for (std::size_t w = 1; w < wrists; ++w) {
       const std::string suffix = "_" + info.wrist_sensors[w];
-      for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid"}) {
+      for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "estimate_fallback"}) {
         columns.push_back(name + suffix);
       }
       for (const auto& name : c.estimator->TraceColumns()) columns.push_back("est_" + name + suffix);
@@ -228,19 +230,30 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     const bool truth_needed = c.estimator->needs().ground_truth || c.controller->needs().ground_truth;
     const double dt = 1.0 / config.control_rate;
     const long ticks = std::lround(config.duration * config.control_rate);
-    PlantStatus status = sim->AdvanceTo(0.0);
-    SensorSnapshot sensors = sim->Sense();
+    // One tick: the plant's raw readings, screened; the host's sensing (base, wrists, ZMP); the
+    // estimator behind the screen, one state per wrist sensor; each hand's estimate gate; the
+    // controller (docs/architecture.md).
     SensorScreen screen(wrists);
-    screen.Repair(&sensors);
+    HostSensing host(info, c.plant->robot_model());
+    SensorSnapshot sensors;
+    auto sense = [&]() {
+      TakeRawReadings(sim->Sense(), &sensors);
+      screen.Repair(&sensors);
+      host.Update(&sensors);
+      screen.ScreenZmp(&sensors.zmp);
+    };
+    PlantStatus status = sim->AdvanceTo(0.0);
+    sense();
     std::vector<std::unique_ptr<ComponentState>> estimator_states;
     for (std::size_t w = 0; w < estimated; ++w) {
       estimator_states.push_back(c.estimator->AllocateState(RunContext{&random, &sensors, static_cast<int>(w)}));
     }
     std::unique_ptr<ComponentState> controller_state = c.controller->AllocateState(RunContext{&random, &sensors});
     std::vector<double> row, wrist_row;
-    std::vector<PayloadEstimate> estimates(estimated);
+    std::vector<PayloadEstimate> estimates(estimated), gated(estimated);
+    std::vector<EstimateGateState> gates(estimated);
     const std::vector<PayloadEstimate> no_estimates;
-    const std::vector<PayloadEstimate>& controller_estimates = wrists > 0 ? estimates : no_estimates;
+    const std::vector<PayloadEstimate>& controller_estimates = wrists > 0 ? gated : no_estimates;
     JointCommand command{Eigen::VectorXd::Zero(sensors.joints.q.size()), Eigen::VectorXd::Zero(sensors.joints.q.size())};
     auto last_progress = wall_start;
 
@@ -249,20 +262,20 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
       if (k > 0) {
         status = sim->AdvanceTo(t);
         if (!status.ok()) break;
-        sensors = sim->Sense();
-        screen.Repair(&sensors);
+        sense();
       }
       GroundTruth truth;
       const bool log_row = k % config.log.every == 0;
       if (truth_needed || log_row) truth = sim->Truth();
       const GroundTruth* oracle = truth_needed ? &truth : nullptr;
 
-      CP_CHECK(sensors.wrists.size() == wrists, "a plant senses each of its wrist sensors at every tick");
+      CP_CHECK(sensors.wrists.size() == wrists, "the host senses each wrist sensor at every tick");
       const char* bad = nullptr;
-      for (std::size_t w = 0; w < wrists && bad == nullptr; ++w) {
+      for (std::size_t w = 0; w < wrists; ++w) {
         screen.UpdateEstimate(*c.estimator, EstimatorInput{sensors.wrists[w], oracle}, *estimator_states[w],
                               &estimates[w], w);
-        bad = FirstNonFinite(estimates[w]);
+        if ((bad = FirstNonFinite(estimates[w])) != nullptr) break;
+        gated[w] = GateEstimate(config.estimate_gate, info.wrist_sensors[w], t, estimates[w], &gates[w]);
       }
       if (bad != nullptr) {
         status = {Outcome::kNumericalFailure, t, std::string("non-finite ") + bad +
@@ -296,11 +309,14 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         for (long n : {counts.wrist_nonfinite, counts.wrist_stale, counts.wrist_saturated, counts.sensor_repairs}) {
           row.push_back(static_cast<double>(n));
         }
+        row.push_back(gates.front().fallback ? 1.0 : 0.0);
+        for (int i = 0; i < 3; ++i) row.push_back(sensors.base.position[i]);
         sim->AppendTrace(&row);
         c.estimator->AppendTrace(*estimator_states.front(), &row);
         c.controller->AppendTrace(*controller_state, &row);
         for (std::size_t w = 1; w < wrists; ++w) {
           append_estimate(estimates[w]);
+          row.push_back(gates[w].fallback ? 1.0 : 0.0);
           c.estimator->AppendTrace(*estimator_states[w], &row);
         }
         CP_CHECK(row.size() == columns.size(), "trace row of " + std::to_string(row.size()) + " values for " +

@@ -9,6 +9,7 @@
 
 #include "core/framework/errors.h"
 #include "core/framework/install_layout.h"
+#include "core/model/kinematics.h"
 
 namespace counterpoise {
 

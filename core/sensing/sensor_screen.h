@@ -33,6 +33,9 @@ class SensorScreen {
   /// Repairs a snapshot's joint and IMU readings in place (see the file comment).
   void Repair(SensorSnapshot* s);
 
+  /// Marks the host's ZMP invalid when it is not finite (an F/T reading that was not), and counts it.
+  void ScreenZmp(Zmp* zmp);
+
   /// The verdict on a sample of wrist sensor `wrist`; remembers its time to recognise that
   /// sensor's next one as stale.
   SampleVerdict Screen(const WristSample& s, std::size_t wrist = 0);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/experiment/runner.h"
+#include "core/sensing/host_sensing.h"
 
 namespace counterpoise {
 namespace {
@@ -85,7 +86,9 @@ void BM_ControlTick(benchmark::State& bench, const std::string& resolver, const 
   Components c = BuildComponents(config);
   const RandomStreams random_streams(1);
   auto sim = c.plant->AllocateState(RunContext{&random_streams});
+  HostSensing host(c.plant->info(), c.plant->robot_model());
   SensorSnapshot s = sim->Sense();
+  host.Update(&s);
   auto controller_state = c.controller->AllocateState(RunContext{nullptr, &s});
   JointCommand command{Eigen::VectorXd::Zero(s.joints.q.size()), Eigen::VectorXd::Zero(s.joints.q.size())};
   std::vector<PayloadEstimate> estimates(1);  // the one wrist's estimate
@@ -93,6 +96,7 @@ void BM_ControlTick(benchmark::State& bench, const std::string& resolver, const 
   for (int k = 1; k <= 20; ++k) {
     sim->AdvanceTo(k * 1e-3);
     s = sim->Sense();
+    host.Update(&s);
     c.controller->Update({s, estimates, nullptr}, *controller_state, &command);
       sim->Command(command);
   }

@@ -1,4 +1,5 @@
-// The control tick allocates nothing on the heap once a run's state exists: robot model update,
+// The control tick allocates nothing on the heap once a run's state exists: the host's sensing
+// (screen, floating-base estimate, wrist kinematics, ZMP, estimate gate), robot model update,
 // static_wrench update, CoM–ZMP law and resolver (MECoM and the whole-body baseline).
 //
 // Its own executable: allocation_counter.h replaces malloc for the whole process.
@@ -15,6 +16,8 @@
 #include "core/model/model_description.h"
 #include "core/experiment/runner.h"
 #include "core/model/zmp.h"
+#include "core/sensing/host_sensing.h"
+#include "core/sensing/sensor_screen.h"
 
 namespace counterpoise {
 namespace {
@@ -100,9 +103,24 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   const RandomStreams random_streams(config.seed);
   auto sim = c.plant->AllocateState(RunContext{&random_streams});
   ASSERT_TRUE(sim->AdvanceTo(0.0).ok());
-  SensorSnapshot sensors = sim->Sense();
-  // One estimator state and estimate per wrist sensor, as the runner keeps them.
-  const std::size_t wrists = sensors.wrists.size();
+  // One estimator state, estimate and gate per wrist sensor, as the runner keeps them.
+  const std::vector<std::string>& hands = c.plant->info().wrist_sensors;
+  const std::size_t wrists = hands.size();
+  SensorScreen screen(wrists);
+  HostSensing host(c.plant->info(), c.plant->robot_model());
+  std::vector<EstimateGateState> gates(wrists);
+  SensorSnapshot sensors;
+  // The runner's order (core/experiment/runner.cpp): raw readings taken over, screened, the host's sensing.
+  auto sense = [&]() {
+    TakeRawReadings(sim->Sense(), &sensors);
+    AllocationCounter counter;
+    screen.Repair(&sensors);
+    host.Update(&sensors);
+    screen.ScreenZmp(&sensors.zmp);
+    counter.Stop();
+    return counter.count();
+  };
+  sense();
   std::vector<std::unique_ptr<ComponentState>> estimator_states;
   for (std::size_t w = 0; w < wrists; ++w) {
     estimator_states.push_back(c.estimator->AllocateState(RunContext{&random_streams, &sensors, static_cast<int>(w)}));
@@ -111,19 +129,22 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   auto controller_state = c.controller->AllocateState(RunContext{&random_streams, &sensors});
   const Eigen::Index n = sensors.joints.q.size();
   JointCommand command{Eigen::VectorXd::Zero(n), Eigen::VectorXd::Zero(n)};
-  long estimator_allocations = 0, controller_allocations = 0, ticks = 0;
+  long host_allocations = 0, estimator_allocations = 0, controller_allocations = 0, ticks = 0;
   std::vector<long> valid(wrists, 0);
   std::string unexpected;
   for (int k = 0; k <= 200; ++k) {
     if (k > 0) {
       ASSERT_TRUE(sim->AdvanceTo(k * 1e-3).ok()) << "tick " << k;
-      sensors = sim->Sense();
+      const long n = sense();
+      host_allocations += n;
+      if (n > 0) unexpected += "\n  tick " + std::to_string(k) + ", host sensing: " + std::to_string(n);
     }
     const bool count = k >= 1;  // after the first tick
     {
       AllocationCounter counter;
       for (std::size_t w = 0; w < wrists; ++w) {
         estimates[w] = c.estimator->Update(EstimatorInput{sensors.wrists[w], nullptr}, *estimator_states[w]);
+        estimates[w] = GateEstimate(config.estimate_gate, hands[w], k * 1e-3, estimates[w], &gates[w]);
       }
       counter.Stop();
       if (count) {
@@ -147,6 +168,7 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
   for (std::size_t w = 0; w < wrists; ++w) {
     EXPECT_GT(valid[w], 50) << "the object in hand " << w << " was never estimated: the augmentation path went untested";
   }
+  EXPECT_EQ(host_allocations, 0) << resolver << ": the host's sensing allocated" << unexpected;
   EXPECT_EQ(estimator_allocations, 0) << resolver << ": static_wrench allocated" << unexpected;
   EXPECT_EQ(controller_allocations, 0) << resolver << ": com_zmp allocated over " << ticks
                                        << " ticks; allocation sizes [bytes] per tick:" << unexpected;

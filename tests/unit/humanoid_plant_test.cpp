@@ -7,6 +7,8 @@
 
 #include "core/model/model_description.h"
 #include "core/experiment/runner.h"
+#include "core/sensing/host_sensing.h"
+#include "core/model/kinematics.h"
 #include "test_util.h"
 
 namespace counterpoise {
@@ -81,6 +83,115 @@ TEST(HumanoidPlant, StandingWeightAndZmpOnJvrc1) {
   CheckStandingWeightAndZmp("jvrc1", kJvrc1);
 }
 
+// The host's ZMP — the ankle F/T readings through the robot model at the measured joint angles and
+// the floating-base estimate, no simulator pose in it — against the simulator's own, from the
+// contact forces: with the noise off they agree to 0.1 mm in steady state, standing and holding a
+// load. The base estimate itself lies where the simulator has the pelvis, horizontally to the same
+// 0.1 mm, vertically but for the soles' sinking into the floor.
+void CheckHostZmpAgainstTruth(const std::string& model_name, const std::string& model_path) {
+  const std::string load = "    payloads: [{time: 0.5, name: box, mass: 2.0, action: load, duration: 0.3}]\n";
+  for (const std::string& payloads : {std::string(), load}) {
+    const std::string what = model_name + (payloads.empty() ? ", standing" : ", holding 2 kg");
+    const RunResult run = RunYaml(HumanoidYaml(model_path, 3.0, payloads));
+    ASSERT_EQ(run.summary.outcome, Outcome::kCompleted) << what << ": " << run.summary.message;
+    double zmp_error = 0, base_error = 0, sink = 0, worst_t = 0;
+    std::size_t rows = 0;
+    for (std::size_t r = 0; r < run.trace.rows.size(); ++r) {
+      const double t = run.trace.At(r, "t");
+      if (t < 2.0) continue;  // settled: the load is in the basket since 0.8 s
+      ++rows;
+      const double e = std::hypot(run.trace.At(r, "zmp_x") - run.trace.At(r, "true_zmp_x"),
+                                  run.trace.At(r, "zmp_y") - run.trace.At(r, "true_zmp_y"));
+      if (e > zmp_error) {
+        zmp_error = e;
+        worst_t = t;
+      }
+      for (const char* axis : {"x", "y"}) {
+        base_error = std::max(base_error, std::abs(run.trace.At(r, std::string("base_") + axis) -
+                                                   run.trace.At(r, std::string("true_pelvis_") + axis)));
+      }
+      sink = std::max(sink, run.trace.At(r, "base_z") - run.trace.At(r, "true_pelvis_z"));
+    }
+    ASSERT_GT(rows, 50u) << what;
+    EXPECT_LT(zmp_error, 1e-4) << what << ": host ZMP differs from the true ZMP by " << zmp_error * 1000
+                               << " mm at t = " << worst_t << " s";
+    EXPECT_LT(base_error, 1e-4) << what << ": base estimate differs horizontally from the true pelvis by "
+                                << base_error * 1000 << " mm";
+    // The host puts the soles on z = 0; the simulator's soles sink into the hard floor by the
+    // contact's compression, well under a millimetre (HardFloor).
+    EXPECT_GE(sink, 0.0) << what;
+    EXPECT_LT(sink, 1e-3) << what << ": base estimate " << sink * 1000 << " mm above the true pelvis";
+  }
+}
+
+TEST(HumanoidPlant, HostZmpMatchesTheTrueZmpOnMahru) { CheckHostZmpAgainstTruth("mahru", "mahru"); }
+
+TEST(HumanoidPlant, HostZmpMatchesTheTrueZmpOnJvrc1) {
+  SKIP_WITHOUT_JVRC1();
+  CheckHostZmpAgainstTruth("jvrc1", kJvrc1);
+}
+
+// The floating-base estimate hands over to the other foot when the floor stops carrying the support
+// foot (its ankle sensor then reads the hanging foot's own weight), anchored where the estimate
+// puts that foot: the base does not move; loaded again, the old foot does not take over back.
+TEST(HostSensing, ReanchorsWhenTheSupportFootChanges) {
+  const auto dir = testing::FreshDir("support");
+  testing::WriteText(dir / "exp.yaml", HumanoidYaml("mahru", 1.0));
+  Components c = BuildComponents(LoadExperiment((dir / "exp.yaml").string(), {}));
+  const RandomStreams random(1);
+  auto sim = c.plant->AllocateState(RunContext{&random});
+  ASSERT_TRUE(sim->AdvanceTo(0.5).ok());
+  const SensorSnapshot raw = sim->Sense();
+  HostSensing host(c.plant->info(), c.plant->robot_model());
+  SensorSnapshot s = raw;
+  host.Update(&s);
+  const int first = s.base.support_foot;
+  ASSERT_GE(first, 0);
+  const BaseEstimate before = s.base;
+  const RobotModel& model = *c.plant->robot_model();
+  const int other = 1 - first;
+  // Which F/T sensor each foot has, by its link.
+  auto foot_sensor = [&](int foot) {
+    const std::string& link = model.description.feet[foot].link;
+    for (const auto& d : model.description.sensors) {
+      if (d.link == link) {
+        const auto& names = c.plant->info().force_torque_sensors;
+        return static_cast<int>(std::find(names.begin(), names.end(), d.name) - names.begin());
+      }
+    }
+    return -1;
+  };
+  const int lifted = foot_sensor(first), carrying = foot_sensor(other);
+  ASSERT_GE(lifted, 0);
+  ASSERT_GE(carrying, 0);
+  // The lifted foot hangs from its sensor: m_f·g, in the sensor's axes (from the estimate's pose).
+  const int foot_link = model.robot.FindLink(model.description.feet[first].link);
+  const double m_f = CalcSubtreeMass(model.robot, foot_link);
+  Pose base;
+  base.rotation = before.rotation;
+  base.translation = before.position;
+  Eigen::Matrix3d R_WS = CalcLinkPoses(model.robot, raw.joints.q, base)[foot_link].rotation;
+  for (const auto& d : model.description.sensors) {
+    if (d.link == model.description.feet[first].link) R_WS = R_WS * Pose::FromXyzRpy(d.position, d.rpy).rotation;
+  }
+  SensorSnapshot step = raw;
+  step.t += 0.001;
+  step.force_torque[lifted].wrench.force = R_WS.transpose() * Eigen::Vector3d(0, 0, -m_f * 9.81);
+  step.force_torque[lifted].wrench.torque.setZero();
+  TakeRawReadings(SensorSnapshot(step), &s);
+  host.Update(&s);
+  EXPECT_EQ(s.base.support_foot, other);
+  EXPECT_LT((s.base.position - before.position).norm(), 1e-12) << "the base moved at the hand-over";
+  EXPECT_LT(host.foot_normal_forces()[first], 1.0) << "the lifted foot carries nothing";
+  // Both feet loaded again: the new support foot stays.
+  SensorSnapshot back = raw;
+  back.t = step.t + 0.001;
+  TakeRawReadings(std::move(back), &s);
+  host.Update(&s);
+  EXPECT_EQ(s.base.support_foot, other);
+  EXPECT_LT((s.base.position - before.position).norm(), 1e-12);
+}
+
 // A static payload's wrist reading is m·g and r × m·g in the sensor frame, plus the known mass
 // beyond the sensor (hand and basket), computed here from the robot description alone.
 TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
@@ -95,7 +206,9 @@ TEST(HumanoidPlant, WristReadingMatchesTheAnalyticWrench) {
   const RandomStreams random_streams(1);
   auto sim = c.plant->AllocateState(RunContext{&random_streams});
   ASSERT_TRUE(sim->AdvanceTo(3.0).ok());
-  const SensorSnapshot s = sim->Sense();
+  SensorSnapshot s = sim->Sense();
+  HostSensing host(c.plant->info(), c.plant->robot_model());
+  host.Update(&s);
   const GroundTruth truth = sim->Truth();
   ASSERT_EQ(s.wrists.size(), 1u);
   const WristSample& wrist = s.wrists.front();
@@ -141,7 +254,7 @@ TEST(HumanoidPlant, Fig4NoControlMatchesTheStaticPrediction) {
   const RobotModel model = LoadRobotModel("mahru");
   const Eigen::VectorXd q = InitialPosture(model);
   const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
-  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
+  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, q, CalcStandingRootPose(model, q));
   const Pose basket = poses[model.robot.FindLink(model.description.payload_hands.front().link)];
   const Eigen::Vector2d u(metrics["load_direction"][0].get<double>(), metrics["load_direction"][1].get<double>());
   const YAML::Node payloads = config.resolved["plant"]["simbody_humanoid"]["payloads"];
@@ -199,7 +312,7 @@ TEST(HumanoidPlant, TipsOverAboveTheStaticTippingForceOnly) {
   const RobotModel model = LoadRobotModel("mahru");
   const Eigen::VectorXd q = InitialPosture(model);
   const std::vector<Pose> poses = CalcLinkPoses(model.robot, q, CalcStandingRootPose(model, q));
-  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, poses);
+  const Eigen::Vector3d com = CalcCenterOfMass(model.robot, q, CalcStandingRootPose(model, q));
   double edge = -1e9;  // the left-most sole point: the robot is pushed toward +y
   for (const auto& foot : model.description.feet) {
     const Pose& pose = poses[model.robot.FindLink(foot.link)];
@@ -288,7 +401,11 @@ TEST(HumanoidPlant, EachHandInUseHasItsWristSampleToolAndTruth) {
   const RandomStreams random(1);
   auto sim = c.plant->AllocateState(RunContext{&random});
   ASSERT_TRUE(sim->AdvanceTo(0.05).ok());
-  EXPECT_EQ(sim->Sense().wrists.size(), 2u);
+  SensorSnapshot s = sim->Sense();
+  EXPECT_TRUE(s.wrists.empty()) << "a plant reports raw readings; the wrist samples are the host's";
+  HostSensing host(info, c.plant->robot_model());
+  host.Update(&s);
+  EXPECT_EQ(s.wrists.size(), 2u);
   const GroundTruth truth = sim->Truth();
   ASSERT_EQ(truth.hands.size(), 2u);
   EXPECT_EQ(truth.hands[0].payload_mass, 0.0);

@@ -12,10 +12,12 @@
 
 #include "core/model/payload_math.h"
 #include "core/framework/registry.h"
+#include "core/model/spatial.h"
 
 namespace {
 
 using counterpoise::Doc;
+using counterpoise::Skew;
 
 struct RlsConfig {
   double forgetting = 0.999;
@@ -106,12 +108,6 @@ class RlsEstimator final : public counterpoise::PayloadEstimator {
   }
 
  private:
-  static Eigen::Matrix3d Skew(const Eigen::Vector3d& v) {
-    Eigen::Matrix3d m;
-    m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-    return m;
-  }
-
   void Reset(State& st) const {
     st.P = Eigen::Matrix4d::Identity() * config_.initial_std * config_.initial_std;
     st.theta.setZero();
