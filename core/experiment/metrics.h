@@ -1,4 +1,4 @@
-// The experiment metrics, defined once and used by every experiment (docs/config.md, "Metrics").
+// The experiment metrics, defined once and used by every experiment (docs/metrics.md).
 #pragma once
 
 #include <Eigen/Core>
