@@ -19,6 +19,12 @@ counterpoise_add_plugin(counterpoise_plants KIND plant SOURCES
   pendulum_plant.cpp
   humanoid/stiction_contact.cpp
   humanoid/time_stepper.cpp
+  humanoid/multibody_builder.cpp
+  humanoid/servos.cpp
+  humanoid/payloads.cpp
+  humanoid/sensors.cpp
+  humanoid/fall_detection.cpp
+  humanoid/humanoid_simulation.cpp
   humanoid/humanoid_plant.cpp)
 target_include_directories(counterpoise_plants PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(counterpoise_plants PRIVATE counterpoise_cvode)

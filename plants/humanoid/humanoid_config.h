@@ -1,0 +1,144 @@
+// The `simbody_humanoid` plant's config keys. Separate because the keys change with what a user
+// may set, not with how the plant simulates it; every part of the plant reads its section.
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/framework/config.h"
+#include "core/framework/sensor_noise.h"
+#include "core/model/model_description.h"
+#include "core/sensing/sensor_faults.h"
+#include "plants/humanoid/stiction_contact.h"
+#include "plants/humanoid/time_stepper.h"
+
+namespace counterpoise::humanoid {
+
+struct PayloadEventConfig {
+  double time = 0.0;
+  std::string name;
+  double mass = 0.5;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  std::string action = "load";
+  double duration = 0.5;
+  std::string hand;
+
+  template <class A>
+  void Visit(A& a) {
+    a("time", time, Doc("when the hand starts to put the object in (or lift it out) [s]").Min(0).Required());
+    a("name", name, Doc("the object; an unload names an object loaded before").Required());
+    a("mass", mass, Doc("[kg]").Greater(0));
+    a("position", position, Doc("where it sits, relative to the basket point [m, basket link axes]"));
+    a("action", action, Doc("put in or take out").OneOf({"load", "unload"}).Required());
+    a("duration", duration,
+      Doc("how long its weight takes to pass between the placing hand and the basket; 0: at once [s]").Min(0));
+    a("hand", hand, Doc("the payload hand it goes into, by wrist sensor (empty: the first of hands)"));
+  }
+};
+
+// Empty when the schedule is consistent, else what is wrong with it (payloads.cpp).
+std::string CheckSchedule(const std::vector<PayloadEventConfig>& events);
+
+struct PushConfig {
+  double start = 0.0;
+  double duration = 0.0;
+  double ramp = 0.0;
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+
+  template <class A>
+  void Visit(A& a) {
+    a("start", start, Doc("when the push on the pelvis begins [s]").Min(0));
+    a("duration", duration, Doc("how long it lasts [s]").Min(0));
+    a("ramp", ramp, Doc("time the force takes to grow to full strength, smoothly; 0: a step [s]").Min(0));
+    a("force", force, Doc("force at the pelvis origin, world axes [N]"));
+  }
+};
+
+struct HumanoidNoiseConfig {
+  NoiseConfig ft_force, ft_torque, encoder, encoder_velocity, gyro, accelerometer;
+
+  template <class A>
+  void Visit(A& a) {
+    a("ft_force", ft_force, Doc("every F/T sensor's force axes [N]"));
+    a("ft_torque", ft_torque, Doc("every F/T sensor's torque axes [N·m]"));
+    a("encoder", encoder, Doc("joint positions [rad]"));
+    a("encoder_velocity", encoder_velocity, Doc("joint velocities [rad/s]"));
+    a("gyro", gyro, Doc("IMU angular velocity [rad/s]"));
+    a("accelerometer", accelerometer, Doc("IMU specific force [m/s²]"));
+  }
+};
+
+struct FallConfig {
+  double outside_time = 0.2;
+  double lost_contact_time = 0.2;
+  double lift_height = 0.02;
+  double pelvis_drop = 0.25;
+
+  template <class A>
+  void Visit(A& a) {
+    a("outside_time", outside_time,
+      Doc("the CoM's ground projection outside the support polygon this long is a fall [s]").Greater(0));
+    a("lost_contact_time", lost_contact_time,
+      Doc("no sole touching the floor for this long is a fall (one foot lifted is not) [s]").Greater(0));
+    a("lift_height", lift_height,
+      Doc("a foot whose lowest sole point is higher than this no longer counts in the support polygon [m]").Greater(0));
+    a("pelvis_drop", pelvis_drop, Doc("the pelvis this far below its initial height is a fall [m]").Greater(0));
+  }
+};
+
+// Feet on a hard floor: with E = 1e9 and 1 cm spheres a standing robot sinks well under a
+// millimetre (a soft 2e6 floor lets it sink by centimetres and rock on it).
+inline StictionContactConfig HardFloor() {
+  StictionContactConfig c;
+  c.stiffness = 1e9;
+  return c;
+}
+
+struct HumanoidConfig {
+  std::string model = "mahru";
+  std::string integrator = "cvode_bdf";
+  std::string command_interpolation = "first_order_hold";
+  double accuracy = 1e-4;
+  double max_step = 0.0;
+  int max_steps = 0;
+  double sphere_radius = 0.01;
+  StictionContactConfig contact = HardFloor();
+  std::vector<ServoGains> servos;
+  std::vector<std::string> hands;
+  std::vector<PayloadEventConfig> payloads;
+  PushConfig push;
+  HumanoidNoiseConfig noise;
+  SensorFaultsConfig faults;
+  FallConfig fall;
+
+  template <class A>
+  void Visit(A& a) {
+    a("model", model, Doc("a built-in model name (mahru, jvrc1) or a .urdf/.yaml path").NameOrPath());
+    a("integrator", integrator,
+      Doc("time integrator: SUNDIALS CVODE (BDF, Newton, dense) or one of Simbody's (docs/integrators.md)")
+          .OneOf(TimeStepperNames()));
+    a("command_interpolation", command_interpolation,
+      Doc("how servo targets follow the commands: ramp over one control period (applied one tick "
+          "late, continuous in time) or step at once").OneOf({"first_order_hold", "zero_order_hold"}));
+    a("accuracy", accuracy, Doc("integrator accuracy (relative tolerance)").Greater(0).Max(0.1));
+    a("max_step", max_step, Doc("largest integrator step; 0: no limit [s]").Min(0));
+    a("max_steps", max_steps,
+      Doc("most internal integrator steps to reach the next control tick or event; beyond it the "
+          "run ends as integrator_failed; 0: the integrator's default").Min(0));
+    a("sphere_radius", sphere_radius, Doc("radius of the contact spheres at the sole points [m]").Greater(0));
+    a("contact", contact, Doc("sole contact with stiction (docs/contact.md)"));
+    a("servos", servos, Doc("servo gains that take precedence over the model's, by joint-name pattern"));
+    a("hands", hands,
+      Doc("the model's payload hands in use, by wrist sensor: each has its own wrist log and estimate, "
+          "and its place in the augmented CoM (empty: the model's first payload hand)"));
+    a("payloads", payloads, Doc("objects put into and taken out of the baskets"));
+    a.Check(CheckSchedule(payloads).empty(), "payloads", CheckSchedule(payloads));
+    a("push", push, Doc("an external force on the pelvis"));
+    a("noise", noise, Doc("sensor noise"));
+    a("faults", faults, Doc("sensor faults and bumps injected into the run, seeded (docs/faults.md)"));
+    a("fall", fall, Doc("what counts as a fall"));
+  }
+};
+
+}  // namespace counterpoise::humanoid
