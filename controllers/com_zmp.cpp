@@ -240,6 +240,7 @@ class ComZmpController final : public BalanceController {
       if (static_cast<int>(i) == base_) continue;
       if (static_cast<int>(i) == other_leg_ || sections_[i].cartesian) cartesian_.push_back(static_cast<int>(i));
     }
+    resolve_ = config.resolver == "mecom" ? &ComZmpController::ResolveMecom : &ComZmpController::ResolveWholeBody;
     lower_.resize(model_->num_joints());
     upper_.resize(model_->num_joints());
     for (int j = 0; j < model_->num_joints(); ++j) {
@@ -382,11 +383,7 @@ class ComZmpController final : public BalanceController {
     const Eigen::AngleAxisd error(st.base_rotation0 * R.transpose());
     const Eigen::Vector3d omega = config_.k_orientation * error.angle() * error.axis();
 
-    if (config_.resolver == "mecom") {
-      ResolveMecom(st, com_velocity, omega);
-    } else {
-      ResolveWholeBody(st, com_velocity, omega);
-    }
+    (this->*resolve_)(st, com_velocity, omega);
     const Eigen::VectorXd& qd = st.resolved;
     // Speed limit (scaled as a whole, so the motion keeps its direction), then joint limits.
     const double fastest = qd.cwiseAbs().maxCoeff();
@@ -625,6 +622,10 @@ class ComZmpController final : public BalanceController {
   int base_ = -1, other_leg_ = -1, root_ = -1;
   std::vector<Hand> hands_;  // the plant's wrist sensors, in order
   Eigen::VectorXd lower_, upper_;
+  // The resolver, chosen once by config.resolver: it turns the CoM velocity and the pelvis
+  // angular velocity into joint velocities (st.resolved), in the state's work space.
+  using Resolve = void (ComZmpController::*)(State&, const Eigen::Vector3d&, const Eigen::Vector3d&) const;
+  Resolve resolve_ = nullptr;
 };
 
 COUNTERPOISE_REGISTER_CONTROLLER(ComZmpController, "com_zmp",
