@@ -56,9 +56,16 @@ target_link_libraries(counterpoise_experiment
   PUBLIC counterpoise_sensing nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog Threads::Threads)
 
-# Sweeps: the sweep file and its expansion, the process pool.
+# Sweeps: the sweep file and its expansion, the process pool, the sweep folder.
 counterpoise_add_layer(counterpoise_sweep sweep
+  sweep/run_id.cpp
+  sweep/run_processes.cpp
+  sweep/shard.cpp
   sweep/sweep.cpp
+  sweep/sweep_expansion.cpp
+  sweep/sweep_file.cpp
+  sweep/sweep_folder.cpp
+  sweep/sweep_progress.cpp
   sweep/sweep_runner.cpp)
 target_link_libraries(counterpoise_sweep PUBLIC counterpoise_experiment PRIVATE Threads::Threads)
 
