@@ -19,7 +19,10 @@ install(TARGETS counterpoise_cli EXPORT counterpoiseTargets RUNTIME DESTINATION 
 # or the components' own.
 foreach(layer framework model sensing experiment sweep)
   install(DIRECTORY ${PROJECT_SOURCE_DIR}/core/${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core/${layer}
-    FILES_MATCHING PATTERN "*.h" PATTERN "plugin_registration.h" EXCLUDE)
+    FILES_MATCHING PATTERN "*.h" PATTERN "plugin_registration.h" EXCLUDE
+    # The sweep's own parts: only sweep.h and sweep_runner.h are its interface.
+    PATTERN "sweep_file.h" EXCLUDE PATTERN "sweep_expansion.h" EXCLUDE PATTERN "sweep_folder.h" EXCLUDE
+    PATTERN "sweep_progress.h" EXCLUDE PATTERN "run_processes.h" EXCLUDE)
 endforeach()
 install(FILES ${PROJECT_BINARY_DIR}/generated/core/framework/build_info.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/counterpoise/core/framework)
