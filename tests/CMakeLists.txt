@@ -129,5 +129,6 @@ add_test(NAME layers_without_simulator
 # The plugin SDK out of tree: install, build a plugin of each kind against the install, load them.
 add_test(NAME sdk_out_of_tree
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DWORK_DIR=${PROJECT_BINARY_DIR}/sdk_test -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/sdk_test.cmake)
+          -DWORK_DIR=${PROJECT_BINARY_DIR}/sdk_test -DSANITIZE=${COUNTERPOISE_SANITIZE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/sdk/sdk_test.cmake)
 set_tests_properties(sdk_out_of_tree PROPERTIES TIMEOUT 900)

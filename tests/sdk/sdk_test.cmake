@@ -51,11 +51,18 @@ foreach(f ${targets_files})
   endif()
 endforeach()
 
-# Out of tree, with nothing but the install prefix: one plugin of each kind.
+# Out of tree, with nothing but the install prefix: one plugin of each kind. Against a sanitized
+# framework a plugin must make Eigen's heap choice as the framework did: Eigen frees with its own
+# aligned allocator when __SANITIZE_ADDRESS__ is defined and with free() otherwise, so Eigen
+# vectors that cross the plugin boundary (a plant's readings) need the same definition on both sides.
+set(example_flags "")
+if(SANITIZE)
+  set(example_flags -DCMAKE_CXX_FLAGS=-D__SANITIZE_ADDRESS__=1)
+endif()
 foreach(example estimators/examples/rls plants/examples/pole controllers/examples/hold)
   get_filename_component(name ${example} NAME)
   run_checked(${CMAKE_COMMAND} -S ${SOURCE_DIR}/${example} -B ${WORK_DIR}/${name}
-    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release)
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release ${example_flags})
   run_checked(${CMAKE_COMMAND} --build ${WORK_DIR}/${name})
 endforeach()
 set(plugin ${WORK_DIR}/rls/rls_estimator.so)
