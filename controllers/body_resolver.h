@@ -1,0 +1,89 @@
+// The whole-body resolution the balance controllers share: a CoM velocity and a pelvis angular
+// velocity become joint velocities that keep both feet still, by the MECoM resolution (eq. 3–4,
+// Choi, Kim, Oh, You, IEEE T-RO 23(6), 2007) or, for ablation, one damped pseudo-inverse over the
+// whole body. Derivation in the code's notation: docs/mecom.md.
+//
+// Built once from the robot model and the options, then const; each run allocates its own Work
+// (AllocateWork), after which Resolve allocates nothing.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/framework/registry.h"
+#include "core/model/kinematics.h"
+#include "core/model/model_description.h"
+
+namespace counterpoise {
+
+struct BodyResolverOptions {
+  std::string method = "mecom";  ///< "mecom" (eq. 3–4) or "whole_body" (the baseline)
+  std::string support_leg = "right_leg";  ///< the base section of MECoM: a leg section
+  /// Arm sections that hold their hand still in the world (embedded Cartesian motion); the other
+  /// arms, the waist and the head hold their joints.
+  std::vector<std::string> cartesian_arms;
+  double damping = 1e-3;   ///< λ of the damped least-squares solves; 0: undamped
+  double k_posture = 1.0;  ///< gain of the posture task in null spaces [1/s]
+};
+
+/// What one resolution gives, before any speed or joint limit.
+struct BodyResolution {
+  Eigen::VectorXd joint_velocity;  ///< q̇, order of the actuated joints
+  /// The root link's twist [v_o; ω_o] (its origin's linear velocity, its angular velocity, world
+  /// axes) that goes with q̇ when the support foot stays still.
+  Eigen::Matrix<double, 6, 1> base_twist = Eigen::Matrix<double, 6, 1>::Zero();
+};
+
+class BodyResolver {
+ public:
+  /// `model` is the controller's kinematic model of `robot` (it must outlive the resolver). A
+  /// support_leg or cartesian_arms entry the model lacks fails at that key of `context`
+  /// (`support_leg`, `cartesian_arms[i]`: the caller's config names them so); a model without two
+  /// 6-joint leg sections with end links throws InputError.
+  BodyResolver(const RobotModel& robot, const KinematicModel& model, const BodyResolverOptions& options,
+               const BuildContext& context);
+
+  class Work;  ///< one run's work space
+  struct WorkDeleter {
+    void operator()(Work* work) const;
+  };
+  using WorkPtr = std::unique_ptr<Work, WorkDeleter>;
+  WorkPtr AllocateWork() const;
+
+  /// Joint velocities giving the model CoM the velocity `com_velocity` and the root link the
+  /// angular velocity `omega` (world axes) with both feet still, for the model posed as `data`
+  /// (UpdateKinematics and UpdateCenterOfMass done, held objects included). The posture task of a
+  /// section with more than 6 joints (MECoM) or of every joint (whole body) pulls the commands `q`
+  /// toward `q_posture`. The result lives in `work` until the next call.
+  const BodyResolution& Resolve(const KinematicData& data, const Eigen::Vector3d& com_velocity,
+                                const Eigen::Vector3d& omega, const Eigen::VectorXd& q_posture,
+                                const Eigen::VectorXd& q, Work* work) const;
+
+  int root_link() const { return root_; }
+  int support_foot_link() const;  ///< the end link of support_leg
+  int other_foot_link() const;    ///< the end link of the other leg
+
+ private:
+  struct Section {
+    std::string name, kind;
+    std::vector<int> joints;  // actuated indices
+    int end_link = -1;
+    bool cartesian = false;
+  };
+  int FindSection(const std::string& name) const;
+  void ResolveMecom(const KinematicData& d, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega,
+                    const Eigen::VectorXd& q_posture, const Eigen::VectorXd& q, Work* w) const;
+  void ResolveWholeBody(const KinematicData& d, const Eigen::Vector3d& com_velocity, const Eigen::Vector3d& omega,
+                        const Eigen::VectorXd& q_posture, const Eigen::VectorXd& q, Work* w) const;
+
+  const KinematicModel* model_;
+  BodyResolverOptions options_;
+  bool mecom_ = true;
+  std::vector<Section> sections_;
+  std::vector<int> cartesian_;  // sections with an embedded Cartesian motion (the other leg, Cartesian arms)
+  int base_ = -1, other_leg_ = -1, root_ = -1;
+};
+
+}  // namespace counterpoise
