@@ -39,6 +39,7 @@ add_executable(counterpoise_tests
   unit/integrator_test.cpp
   unit/kinematics_test.cpp
   unit/balance_controller_test.cpp
+  unit/mecom_test.cpp
   unit/robot_description_test.cpp
   unit/model_description_test.cpp
   unit/stiction_contact_test.cpp
@@ -59,9 +60,10 @@ target_compile_definitions(counterpoise_tests PRIVATE
   COUNTERPOISE_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
   COUNTERPOISE_CLI="$<TARGET_FILE:counterpoise_cli>")
 # The plants' component library is linked for the tests of its internals (stiction contact); the
-# loader then finds it already loaded and does not register it twice.
+# loader then finds it already loaded and does not register it twice. The controllers' resolvers
+# are checked directly (mecom_test.cpp).
 target_link_libraries(counterpoise_tests PRIVATE
-  counterpoise::sweep counterpoise_plants counterpoise_cvode counterpoise::simbody
+  counterpoise::sweep counterpoise_plants counterpoise_cvode counterpoise::simbody counterpoise_body_resolver
   GTest::gtest GTest::gmock GTest::gtest_main)
 add_dependencies(counterpoise_tests counterpoise_cli not_a_plugin ${COUNTERPOISE_TEST_PLUGINS})
 gtest_discover_tests(counterpoise_tests
