@@ -3,10 +3,12 @@
 // MECoM resolution (eq. 3–4, Choi, Kim, Oh, You, IEEE T-RO 23(6), 2007) or, for ablation, a plain
 // whole-body damped pseudo-inverse. With augmentation (eq. 8–9) the object estimated in each
 // payload hand joins that hand as a point mass, so the model CoM is the CoM of robot and objects,
-// and the references never change. A change of an estimate is partly fed forward (eq. 5 alone
-// takes a load back only at the rate K_G − K_z), with the acceleration bounded by ZMP budgets. The
-// host's estimate gate decides when a hand's estimate is given up (core/sensing/host_sensing.h);
-// the base pose is the host's floating-base estimate.
+// and the references never change. Two baselines move the CoM reference instead: `shift`, the
+// previous approach the paper criticises, and `wrench_offset`, the measured hand wrench balanced
+// about the ZMP reference. An extension beyond the paper, off by default: a change of an estimate
+// partly fed forward (eq. 5 alone takes a load back only at the rate K_G − K_z), with the
+// acceleration bounded by ZMP budgets. The host's estimate gate decides when a hand's estimate is
+// given up (core/sensing/host_sensing.h); the base pose is the host's floating-base estimate.
 // Derivation in the code's notation: docs/mecom.md.
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include "core/framework/registry.h"
 #include "core/model/kinematics.h"
 #include "core/model/model_description.h"
+#include "core/model/payload_math.h"
 
 namespace counterpoise {
 namespace {
@@ -37,7 +40,7 @@ struct ComZmpConfig {
   std::string reference = "fixed";
   double k_shift = 0.5;
   double augmentation_time_constant = 0.0;
-  double augmentation_feedforward = 0.2;
+  double augmentation_feedforward = 0.0;
   double feedforward_zmp_budget = 0.005;
   double feedforward_braking_budget = 0.04;
   double feedforward_time_constant = 0.005;
@@ -56,18 +59,22 @@ struct ComZmpConfig {
       Doc("the augmented mass follows the estimate through a first-order lag this long, so a "
           "jump of the estimate does not jolt the body (0: none) [s]").Min(0));
     a("augmentation_feedforward", augmentation_feedforward,
-      Doc("share of the horizontal CoM shift a change of the estimate causes that the body takes back "
-          "by itself, as fast as the two feed-forward budgets allow, on top of eq. 5 (0: eq. 5 alone; "
+      Doc("the feed-forward variant, an extension beyond the paper: share of the horizontal CoM shift a "
+          "change of the estimate causes that the body takes back by itself, as fast as the "
+          "feedforward_* budgets allow, on top of eq. 5 (0: eq. 5 alone, the paper's method; "
           "docs/mecom.md)").Min(0).Max(1));
     a("feedforward_zmp_budget", feedforward_zmp_budget,
-      Doc("the feed-forward speeds the body up no harder than would move the ZMP this far "
-          "(linear inverted pendulum: acceleration / ω²), however fast the estimate changes [m]").Greater(0));
+      Doc("feed-forward variant only (inert while augmentation_feedforward is 0): it speeds the body up "
+          "no harder than would move the ZMP this far (linear inverted pendulum: acceleration / ω²), "
+          "however fast the estimate changes [m]").Greater(0));
     a("feedforward_braking_budget", feedforward_braking_budget,
-      Doc("the feed-forward slows down no harder than would move the ZMP this far; braking a body that "
-          "moves away from the load moves the ZMP away from the load too, back toward its reference [m]").Greater(0));
+      Doc("feed-forward variant only (inert while augmentation_feedforward is 0): it slows down no "
+          "harder than would move the ZMP this far; braking a body that moves away from the load moves "
+          "the ZMP away from the load too, back toward its reference [m]").Greater(0));
     a("feedforward_time_constant", feedforward_time_constant,
-      Doc("the feed-forward moves no faster than what is pending over this time, so that the small "
-          "changes of a noisy estimate do not shake the body [s]").Greater(0));
+      Doc("feed-forward variant only (inert while augmentation_feedforward is 0): it moves no faster "
+          "than what is pending over this time, so that the small changes of a noisy estimate do not "
+          "shake the body [s]").Greater(0));
     a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
     a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
     a("cartesian_arms", cartesian_arms,
@@ -81,8 +88,12 @@ struct ComZmpConfig {
     a("max_joint_speed", max_joint_speed, Doc("joint speed limit; faster commands are scaled down [rad/s]").Greater(0));
     a("reference", reference,
       Doc("fixed: the references never change (the paper); shift: the previous approach, the "
-          "measured ZMP deviation slowly shifts the CoM reference").OneOf({"fixed", "shift"}));
-    a("k_shift", k_shift, Doc("rate of the reference shift [1/s]").Min(0));
+          "measured ZMP deviation slowly shifts the CoM reference; wrench_offset: the measured hand "
+          "wrench, the known tool taken out, shifts the CoM reference so that its moment about the "
+          "ZMP reference balances (docs/mecom.md)").OneOf({"fixed", "shift", "wrench_offset"}));
+    a.Check(reference != "wrench_offset" || !augmentation, "reference",
+            "wrench_offset with augmentation: false (with both, the object's weight would count twice)");
+    a("k_shift", k_shift, Doc("rate of the reference shift, with reference: shift [1/s]").Min(0));
   }
 };
 
@@ -95,6 +106,7 @@ class ComZmpController final : public BalanceController {
     std::string name;  // its wrist sensor
     int link = -1;     // the sensor's link, which the held object rides on
     Pose sensor_in_link;
+    RigidBodyInertia tool;  // the known part beyond the sensor (hand, basket): wrench_offset
   };
 
   ComZmpController(const Config& config, const BuildContext& context)
@@ -124,6 +136,7 @@ class ComZmpController final : public BalanceController {
         }
       }
       if (hand.link < 0) throw InputError("controller com_zmp: the model has no sensor named '" + name + "'");
+      hand.tool = ResolveTool(ToolConfig{}, &info_, hands_.size());
       hands_.push_back(hand);
     }
     lower_.resize(model_->num_joints());
@@ -165,6 +178,14 @@ class ComZmpController final : public BalanceController {
     Eigen::Vector2d ff_velocity = Eigen::Vector2d::Zero();
     Eigen::Vector3d com = Eigen::Vector3d::Zero();
     Eigen::Vector2d shift = Eigen::Vector2d::Zero();
+    // wrench_offset: the hand wrenches' moment about the world origin and their force, summed over
+    // the hands (world axes), their means over the reference window, and the offset last applied.
+    Eigen::Vector3d hand_moment = Eigen::Vector3d::Zero(), hand_force = Eigen::Vector3d::Zero();
+    Eigen::Vector3d hand_moment_sum = Eigen::Vector3d::Zero(), hand_force_sum = Eigen::Vector3d::Zero();
+    Eigen::Vector3d hand_moment_ref = Eigen::Vector3d::Zero(), hand_force_ref = Eigen::Vector3d::Zero();
+    int hand_samples = 0;
+    // What the reference mode adds to the CoM reference this tick (horizontal).
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();
     int saturated = 0;
     double last_time = 0.0;
     std::vector<HandState> hands;  // one per payload hand, the plant's wrist order
@@ -194,6 +215,11 @@ class ComZmpController final : public BalanceController {
         st.com_sum += st.com;
         if (s.zmp.valid) st.zmp_sum += s.zmp.position;
         ++st.samples;
+        if (config_.reference == "wrench_offset" && MeasureHandWrenches(s, &st)) {
+          st.hand_moment_sum += st.hand_moment;
+          st.hand_force_sum += st.hand_force;
+          ++st.hand_samples;
+        }
       }
       command->q = st.q_cmd;
       command->qd.setZero();
@@ -208,17 +234,35 @@ class ComZmpController final : public BalanceController {
         st.com_ref = st.com;
         st.zmp_ref = s.zmp.position;
       }
+      if (st.hand_samples > 0) {
+        st.hand_moment_ref = st.hand_moment_sum / st.hand_samples;
+        st.hand_force_ref = st.hand_force_sum / st.hand_samples;
+      } else if (config_.reference == "wrench_offset" && MeasureHandWrenches(s, &st)) {
+        st.hand_moment_ref = st.hand_moment;
+        st.hand_force_ref = st.hand_force;
+      }
     }
 
     // Eq. 5, horizontally, errors desired − actual; the CoM height is held.
-    Eigen::Vector2d com_ref = st.com_ref.head<2>();
     if (config_.reference == "shift") {
       // The previous approach: the reference CoM is moved away from the ZMP deviation for as
       // long as there is one (integral action), until the measured ZMP is back at its reference.
       // It converges for K_G > K_z, with time constant (K_G − K_z)/(k_shift·K_G) (docs/mecom.md).
       st.shift += dt * config_.k_shift * ((s.zmp.valid ? s.zmp.position : st.zmp_ref) - st.zmp_ref);
-      com_ref -= st.shift;
+      st.offset = -st.shift;
+    } else if (config_.reference == "wrench_offset" && MeasureHandWrenches(s, &st)) {
+      // Statics of robot and held objects about the ZMP reference P on the floor: the robot's
+      // weight M·g at its CoM balances the change of the hands' moment about P since the
+      // reference window, ΔΓ_P = ΔM_O − P × ΔF; so the CoM reference moves by
+      // (−ΔΓ_P,y, ΔΓ_P,x) / (M·g) (docs/mecom.md). A sample that is not finite or saturated leaves
+      // the last offset in place.
+      const Eigen::Vector3d P(st.zmp_ref.x(), st.zmp_ref.y(), 0.0);
+      const Eigen::Vector3d moment =
+          (st.hand_moment - st.hand_moment_ref) - P.cross(st.hand_force - st.hand_force_ref);
+      const double weight = model_->mass() * info_.gravity;
+      st.offset = Eigen::Vector2d(-moment.y(), moment.x()) / weight;
     }
+    const Eigen::Vector2d com_ref = st.com_ref.head<2>() + st.offset;
     const Eigen::Vector2d zmp = s.zmp.valid ? s.zmp.position : st.zmp_ref;
     Eigen::Vector3d com_velocity;
     com_velocity.head<2>() = config_.k_com * (com_ref - st.com.head<2>()) - config_.k_zmp * (st.zmp_ref - zmp);
@@ -278,9 +322,8 @@ class ComZmpController final : public BalanceController {
   }
   void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
     const State& st = base_state.As<State>();
-    const Eigen::Vector2d shift = config_.reference == "shift" ? st.shift : Eigen::Vector2d::Zero();
-    row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() - shift.x(),
-                             st.com_ref.y() - shift.y(), st.zmp_ref.x(), st.zmp_ref.y(),
+    row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x() + st.offset.x(),
+                             st.com_ref.y() + st.offset.y(), st.zmp_ref.x(), st.zmp_ref.y(),
                              AugmentedMass(st), st.ff_velocity.x(), st.ff_velocity.y(),
                              static_cast<double>(st.saturated)});
   }
@@ -342,6 +385,29 @@ class ComZmpController final : public BalanceController {
         hs.ff_com = hs.held.com;
       }
     }
+  }
+
+  // wrench_offset: the hands' wrenches as the wrist sensors measure them (the host's wrist
+  // samples), the known tool's own wrench taken out, in the world at the sensors' poses in the
+  // model: their moment about the world origin and their force, summed, into st.hand_moment and
+  // st.hand_force. False, leaving them as they were, when a sample is not finite or is saturated.
+  bool MeasureHandWrenches(const SensorSnapshot& s, State* st) const {
+    Eigen::Vector3d moment = Eigen::Vector3d::Zero(), force = Eigen::Vector3d::Zero();
+    for (std::size_t h = 0; h < hands_.size() && h < s.wrists.size(); ++h) {
+      const WristSample& sample = s.wrists[h];
+      if (sample.saturated || !sample.wrench.force.allFinite() || !sample.wrench.torque.allFinite() ||
+          !sample.gravity.allFinite()) {
+        return false;
+      }
+      const Wrench object = CompensateTool(sample, hands_[h].tool, Wrench{});
+      const Pose sensor = st->data.pose[hands_[h].link] * hands_[h].sensor_in_link;
+      const Eigen::Vector3d f = sensor.rotation * object.force;
+      moment += sensor.translation.cross(f) + sensor.rotation * object.torque;
+      force += f;
+    }
+    st->hand_moment = moment;
+    st->hand_force = force;
+    return true;
   }
 
   // The model CoM at the current poses with hand h's object taken as (mass, com in the sensor

@@ -1,6 +1,6 @@
 description: >
   The ablation study of docs/ablation.md, cut to what one workstation runs in well under an hour:
-  ablation.yaml with one seed and three masses (42 runs of 10 s simulated).
+  ablation.yaml with one seed and three masses (72 runs of 10 s simulated).
 base: standing.yaml
 time_limit: 1800
 grid:
@@ -10,9 +10,15 @@ grid:
 variants:
   controller:
     augmented: {controller.type: com_zmp, controller.com_zmp.augmentation: true}
+    # The feed-forward variant: augmentation, and a fifth of each change of the estimate taken
+    # back at once within ZMP budgets (an extension beyond the paper: docs/mecom.md).
+    augmented_feedforward: {controller.type: com_zmp, controller.com_zmp.augmentation: true, controller.com_zmp.augmentation_feedforward: 0.2}
     no_augmentation: {controller.type: com_zmp, controller.com_zmp.augmentation: false}
     # The "previous approach" of the paper: the measured ZMP deviation slowly shifts the CoM reference.
     reference_shift: {controller.type: com_zmp, controller.com_zmp.augmentation: false, controller.com_zmp.reference: shift}
+    # The force-based alternative: the measured hand wrench shifts the CoM reference so that its
+    # moment about the ZMP reference balances (hrpsys' AutoBalancer with hand forces).
+    wrench_offset: {controller.type: com_zmp, controller.com_zmp.augmentation: false, controller.com_zmp.reference: wrench_offset}
     hold_posture: {controller.type: hold_posture}
   scenario:
     standing: {}
@@ -25,7 +31,7 @@ variants:
 seeds: [1]
 exclude:
   # Without augmentation the estimate changes nothing: one estimator (none) stands for all.
-  - {controller: [no_augmentation, reference_shift, hold_posture], estimator.type: [static_wrench, ceres_inertial, oracle]}
+  - {controller: [no_augmentation, reference_shift, wrench_offset, hold_posture], estimator.type: [static_wrench, ceres_inertial, oracle]}
   # hold_posture has no resolver.
   - {controller: hold_posture, controller.com_zmp.resolver: whole_body}
-  - {controller: [augmented, no_augmentation, reference_shift], scenario: moving_arm}
+  - {controller: [augmented, augmented_feedforward, no_augmentation, reference_shift, wrench_offset], scenario: moving_arm}
