@@ -179,6 +179,17 @@ TEST(Allocation, MecomTickAllocatesNothing) {
   CheckTick("mecom");
 }
 
+// The feed-forward variant (off by default) and the wrench-offset baseline, each on its own path.
+TEST(Allocation, FeedForwardVariantTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"controller.com_zmp.augmentation_feedforward=0.2"});
+}
+
+TEST(Allocation, WrenchOffsetTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"controller.com_zmp.augmentation=false", "controller.com_zmp.reference=wrench_offset"});
+}
+
 TEST(Allocation, WholeBodyTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("whole_body");
