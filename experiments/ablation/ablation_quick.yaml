@@ -1,6 +1,7 @@
 description: >
   The ablation study of docs/ablation.md, cut to what one workstation runs in well under an hour:
   ablation.yaml with one seed and three masses (42 runs of 10 s simulated).
+  The DCM baseline's rows (docs/dcm.md) add 15 runs.
 base: standing.yaml
 time_limit: 1800
 grid:
@@ -14,6 +15,11 @@ variants:
     # The "previous approach" of the paper: the measured ZMP deviation slowly shifts the CoM reference.
     reference_shift: {controller.type: com_zmp, controller.com_zmp.augmentation: false, controller.com_zmp.reference: shift}
     hold_posture: {controller.type: hold_posture}
+    # --- DCM baseline (docs/dcm.md): the LIPM/DCM stabiliser through the same MECoM resolver,
+    # with and without augmentation, next to com_zmp's two rows above. ---
+    dcm_augmented: {controller.type: dcm_stabilizer, controller.dcm_stabilizer.augmentation: true}
+    dcm_no_augmentation: {controller.type: dcm_stabilizer, controller.dcm_stabilizer.augmentation: false}
+    # --- end of the DCM baseline ---
   scenario:
     standing: {}
     # The basket arm swings (shoulder and elbow) from t = 1 s on, through the load and the unload.
@@ -29,3 +35,9 @@ exclude:
   # hold_posture has no resolver.
   - {controller: hold_posture, controller.com_zmp.resolver: whole_body}
   - {controller: [augmented, no_augmentation, reference_shift], scenario: moving_arm}
+  # --- DCM baseline: MECoM only (the resolver axis sets com_zmp's key); one estimator without
+  # augmentation; the DCM stabiliser, like com_zmp, cannot script the arm. 15 runs. ---
+  - {controller: [dcm_augmented, dcm_no_augmentation], controller.com_zmp.resolver: whole_body}
+  - {controller: dcm_no_augmentation, estimator.type: [static_wrench, ceres_inertial, oracle]}
+  - {controller: [dcm_augmented, dcm_no_augmentation], scenario: moving_arm}
+  # --- end of the DCM baseline ---

@@ -127,6 +127,35 @@ TEST(BalanceController, Fig6HoldsOnJvrc1) {
             "JVRC-1");
 }
 
+// The DCM stabiliser (controllers/dcm_stabilizer.cpp, docs/dcm.md) with augmentation holds the
+// paper's Fig. 6: the true CoM and the ZMP within 5 mm of their references in steady state. Its
+// peaks are printed for docs/dcm.md, not asserted: the paper's 10 mm is a claim about its own law.
+void CheckDcmFig6(const nlohmann::json& m, const std::string& what) {
+  const double com = m["com_deviation_steady_max_m"].get<double>();
+  const double zmp = m["zmp_deviation_steady_max_m"].get<double>();
+  std::cout << what << ": steady CoM " << 1e3 * com << " mm, steady ZMP " << 1e3 * zmp << " mm, peak CoM "
+            << 1e3 * m["com_deviation_max_m"].get<double>() << " mm, peak ZMP "
+            << 1e3 * m["zmp_deviation_max_m"].get<double>() << " mm\n";
+  EXPECT_LE(com, 0.005) << what << ": steady CoM deviation " << 1e3 * com << " mm, " << 1e3 * (com - 0.005)
+                        << " mm over";
+  EXPECT_LE(zmp, 0.005) << what << ": steady ZMP deviation " << 1e3 * zmp << " mm, " << 1e3 * (zmp - 0.005)
+                        << " mm over";
+}
+
+TEST(BalanceController, DcmStabilizerWithAugmentationHoldsFig6) {
+  CheckDcmFig6(RunPaper("fig6_control_augmentation.yaml", {"controller.type=dcm_stabilizer"}, "fig6_dcm"),
+               "dcm_stabilizer, Mahru");
+}
+
+TEST(BalanceController, DcmStabilizerWithAugmentationHoldsFig6OnJvrc1) {
+  if (!std::filesystem::exists(kJvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << kJvrc1;
+  CheckDcmFig6(RunPaper("fig6_control_augmentation.yaml",
+                        {"plant.simbody_humanoid.model=" + kJvrc1, "controller.type=dcm_stabilizer",
+                         "controller.dcm_stabilizer.support_leg=right_leg"},
+                        "fig6_dcm_jvrc1"),
+               "dcm_stabilizer, JVRC-1");
+}
+
 // The host's estimate gate and the controller with the paper's Fig. 6 config, fed one real snapshot
 // of the standing humanoid (the host's sensing done) again and again at advancing times, and an
 // estimate the test sets: the estimate timeout policy alone, one tick at a time.
@@ -273,6 +302,12 @@ TEST(BalanceController, NeedsARobotModel) {
     FAIL() << "expected an error";
   } catch (const InputError& e) {
     EXPECT_THAT(e.what(), HasSubstr("com_zmp needs a plant with a robot model"));
+  }
+  try {
+    BuildComponents(LoadExperiment((dir / "exp.yaml").string(), {"controller.type=dcm_stabilizer"}));
+    FAIL() << "expected an error";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("dcm_stabilizer needs a plant with a robot model"));
   }
 }
 

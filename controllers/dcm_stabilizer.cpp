@@ -1,0 +1,239 @@
+// `dcm_stabilizer`: a LIPM / divergent-component-of-motion stabiliser with ZMP feedback and
+// integral action, the baseline to the paper's CoM–ZMP law (Englsberger, Ott, Albu-Schäffer,
+// "Three-dimensional bipedal walking control based on divergent component of motion", IEEE T-RO
+// 31(2), 2015; Kajita et al., "Biped walking stabilization based on linear inverted pendulum
+// tracking", IROS 2010). For a position-controlled body it commands the CoM velocity u:
+//
+//   ξ = c + u/ω,  e = ξ − ξ_d                          (DCM and its error; ξ_d = the CoM reference)
+//   ξ̇ = −k_ξ e − k_i ∫e   →   z_d = z_ref + (1 + k_ξ/ω) e + (k_i/ω) ∫e      (desired ZMP)
+//   Δ̇ = k_Δ (z − z_d)                                  (ZMP feedback: measured minus modelled ZMP)
+//   u̇ = ω² (c − z_d + Δ)                               (the pendulum whose ZMP is z_d − Δ)
+//
+// Every gain follows from the pendulum's ω = √(g/h): k_ξ = 2ω, k_i = ω², k_Δ = ω put all four
+// closed-loop poles at −ω (docs/dcm.md). The CoM velocity goes through the same resolvers as
+// com_zmp's (controllers/resolvers.h). With augmentation (eq. 8–9 of the paper) each hand's
+// estimated object joins the model CoM c as a point mass.
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+#include "controllers/resolvers.h"
+#include "core/framework/registry.h"
+#include "core/model/kinematics.h"
+#include "core/model/model_description.h"
+
+namespace counterpoise {
+namespace {
+
+struct DcmStabilizerConfig {
+  bool augmentation = true;
+  double k_height = 2.0;
+  double k_orientation = 5.0;
+  double k_posture = 1.0;
+  std::string resolver = "mecom";
+  std::string support_leg = "right_leg";
+  std::vector<std::string> cartesian_arms;
+  double start_time = 1.0;
+  double reference_window = 0.5;
+  double damping = 1e-3;
+  double max_joint_speed = 3.0;
+
+  template <class A>
+  void Visit(A& a) {
+    a("augmentation", augmentation, Doc("add the estimated object to the model CoM (eq. 8–9)"));
+    a("k_height", k_height, Doc("gain holding the CoM height [1/s]").Min(0));
+    a("k_orientation", k_orientation, Doc("gain holding the pelvis orientation [1/s]").Min(0));
+    a("k_posture", k_posture, Doc("gain of the posture task in null spaces [1/s]").Min(0));
+    a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
+    a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
+    a("cartesian_arms", cartesian_arms,
+      Doc("arm sections that hold their hand still in the world (embedded Cartesian motion); the "
+          "others hold their joints"));
+    a("start_time", start_time, Doc("the controller holds the posture until then [s]").Min(0));
+    a("reference_window", reference_window,
+      Doc("the CoM and ZMP references are the means over the last this long before start_time [s]").Greater(0));
+    a.Check(reference_window <= start_time || start_time == 0, "reference_window", "at most start_time");
+    a("damping", damping, Doc("damping λ of the damped least-squares solves").Greater(0));
+    a("max_joint_speed", max_joint_speed, Doc("joint speed limit; faster commands are scaled down [rad/s]").Greater(0));
+  }
+};
+
+class DcmStabilizer final : public BalanceController {
+ public:
+  using Config = DcmStabilizerConfig;
+
+  DcmStabilizer(const Config& config, const BuildContext& context) : config_(config), info_(*context.plant) {
+    if (context.robot_model == nullptr) {
+      throw InputError("controller dcm_stabilizer needs a plant with a robot model (e.g. simbody_humanoid)");
+    }
+    robot_ = context.robot_model;
+    model_ = std::make_unique<KinematicModel>(robot_->robot);
+    resolver_ = std::make_unique<ComVelocityResolver>(
+        *model_, *robot_,
+        ResolverOptions{config.resolver, config.support_leg, config.cartesian_arms, config.damping, config.k_posture},
+        context, "dcm_stabilizer");
+    hands_ = FindPayloadHands(*robot_, info_.wrist_sensors, "dcm_stabilizer");
+    const RobotDescription& robot = robot_->robot;
+    lower_.resize(model_->num_joints());
+    upper_.resize(model_->num_joints());
+    for (int j = 0; j < model_->num_joints(); ++j) {
+      lower_[j] = robot.joints[robot.actuated[j]].lower;
+      upper_[j] = robot.joints[robot.actuated[j]].upper;
+    }
+  }
+
+  struct State : ComponentState {
+    explicit State(const KinematicModel& model) : data(model), resolver(model) {}
+    KinematicData data;  // world kinematics at the host's base estimate
+    ResolverWork resolver;
+    Eigen::VectorXd q0, q_cmd, qd;
+    std::vector<PayloadEstimate> held;  // each hand's last valid estimate
+    std::vector<PointMass> extra;       // the augmented objects
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();
+    bool ticked = false;
+    double last_time = 0.0;
+    Eigen::Matrix3d base_rotation0 = Eigen::Matrix3d::Identity();
+    // References, the means over the reference window.
+    Eigen::Vector3d com_sum = Eigen::Vector3d::Zero(), com_ref = Eigen::Vector3d::Zero();
+    Eigen::Vector2d zmp_sum = Eigen::Vector2d::Zero(), zmp_ref = Eigen::Vector2d::Zero();
+    int samples = 0;
+    bool started = false;
+    double omega = 0.0;  // the pendulum's √(g/h), fixed at the start
+    Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // u, the commanded horizontal CoM velocity
+    Eigen::Vector2d integral = Eigen::Vector2d::Zero();  // ∫e
+    Eigen::Vector2d offset = Eigen::Vector2d::Zero();    // Δ
+    Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), zmp_desired = Eigen::Vector2d::Zero();
+    int saturated = 0;
+  };
+
+  std::unique_ptr<ComponentState> AllocateState(const RunContext&) const override {
+    auto state = std::make_unique<State>(*model_);
+    state->resolver = resolver_->AllocateWork();
+    state->q0 = info_.initial_q;
+    state->q_cmd = info_.initial_q;
+    state->qd = Eigen::VectorXd::Zero(info_.initial_q.size());
+    state->held.resize(hands_.size());
+    state->extra.reserve(hands_.size());
+    return state;
+  }
+
+  void Update(const ControllerInput& input, ComponentState& base_state, JointCommand* command) const override {
+    State& st = base_state.As<State>();
+    const SensorSnapshot& s = input.sensors;
+    const double dt = st.ticked ? s.t - st.last_time : 0.0;
+    UpdateModel(s, input.payloads, &st);
+    st.last_time = s.t;
+
+    if (s.t < config_.start_time) {
+      if (s.t >= config_.start_time - config_.reference_window) {
+        st.com_sum += st.com;
+        if (s.zmp.valid) st.zmp_sum += s.zmp.position;
+        ++st.samples;
+      }
+      command->q = st.q_cmd;
+      command->qd.setZero();
+      return;
+    }
+    if (!st.started) Start(s, &st);
+
+    // The DCM law (header): desired ZMP from the DCM error, the measured ZMP's offset from it
+    // integrated, and the pendulum that realises z_d − Δ integrated into the CoM velocity.
+    const double w = st.omega;
+    const Eigen::Vector2d c = st.com.head<2>();
+    st.dcm = c + st.velocity / w;
+    const Eigen::Vector2d e = st.dcm - st.com_ref.head<2>();
+    st.integral += dt * e;
+    st.zmp_desired = st.zmp_ref + (1.0 + kDcmGain) * e + kIntegralGain * w * st.integral;
+    if (s.zmp.valid) st.offset += dt * kOffsetGain * w * (s.zmp.position - st.zmp_desired);
+    st.velocity += dt * w * w * (c - st.zmp_desired + st.offset);
+
+    Eigen::Vector3d com_velocity;
+    com_velocity.head<2>() = st.velocity;
+    com_velocity.z() = config_.k_height * (st.com_ref.z() - st.com.z());
+    const Eigen::Matrix3d R = st.data.pose[resolver_->root()].rotation;
+    const Eigen::AngleAxisd error(st.base_rotation0 * R.transpose());
+    const Eigen::Vector3d omega = config_.k_orientation * error.angle() * error.axis();
+    resolver_->Resolve(st.data, st.q0, st.q_cmd, com_velocity, omega, &st.resolver);
+    st.saturated =
+        IntegrateJointVelocities(st.resolver.resolved, config_.max_joint_speed, lower_, upper_, dt, &st.q_cmd, &st.qd);
+    command->q = st.q_cmd;
+    command->qd = st.qd;
+  }
+
+  std::vector<std::string> TraceColumns() const override {
+    return {"com_x",     "com_y",          "com_z",          "com_ref_x", "com_ref_y", "zmp_ref_x", "zmp_ref_y",
+            "augment_mass", "dcm_x",       "dcm_y",          "zmp_desired_x", "zmp_desired_y", "zmp_offset_x",
+            "zmp_offset_y", "omega", "saturated"};
+  }
+  void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
+    const State& st = base_state.As<State>();
+    double mass = 0.0;
+    for (const PointMass& p : st.extra) mass += p.mass;
+    row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), st.com_ref.x(), st.com_ref.y(), st.zmp_ref.x(),
+                             st.zmp_ref.y(), mass, st.dcm.x(), st.dcm.y(), st.zmp_desired.x(), st.zmp_desired.y(),
+                             st.offset.x(), st.offset.y(), st.omega, static_cast<double>(st.saturated)});
+  }
+
+ private:
+  // The gains as multiples of ω (k_ξ = 2ω, k_i = ω², k_Δ = ω): in z_d, k_ξ/ω = 2 and
+  // k_i/ω = ω, so that the DCM error obeys ë + 2ω ė + ω² e = 0 and the CoM follows its DCM at ω
+  // (docs/dcm.md).
+  static constexpr double kDcmGain = 2.0;       // k_ξ/ω
+  static constexpr double kIntegralGain = 1.0;  // k_i/ω²
+  static constexpr double kOffsetGain = 1.0;    // k_Δ/ω
+
+  // The references, ω from the CoM height over the support foot, and Δ such that the body starts
+  // at rest: the offset the measured ZMP had from the model CoM over the reference window.
+  void Start(const SensorSnapshot& s, State* st) const {
+    st->started = true;
+    if (st->samples > 0) {
+      st->com_ref = st->com_sum / st->samples;
+      st->zmp_ref = st->zmp_sum / st->samples;
+    } else {
+      st->com_ref = st->com;
+      st->zmp_ref = s.zmp.position;
+    }
+    const double foot_z = st->data.pose[resolver_->sections()[resolver_->support_leg()].end_link].translation.z();
+    st->omega = std::sqrt(info_.gravity / std::max(0.1, st->com_ref.z() - foot_z));
+    st->offset = st->zmp_ref - st->com_ref.head<2>();
+  }
+
+  // The robot as the controller sees it: the encoders at the host's floating-base estimate, and,
+  // with augmentation, each hand's valid estimate as a point mass on the hand.
+  void UpdateModel(const SensorSnapshot& s, const std::vector<PayloadEstimate>& estimates, State* st) const {
+    CP_CHECK(s.base.valid, "the host gives a floating-base estimate for a plant with a robot model");
+    Pose base;
+    base.rotation = s.base.rotation;
+    base.translation = s.base.position;
+    if (!st->ticked) {
+      st->ticked = true;
+      st->base_rotation0 = base.rotation;
+    }
+    UpdateKinematics(*model_, s.joints.q, base, &st->data);
+    st->extra.clear();
+    for (std::size_t h = 0; h < hands_.size(); ++h) {
+      const bool valid = h < estimates.size() && estimates[h].valid;
+      if (valid) st->held[h] = estimates[h];
+      if (config_.augmentation && valid && st->held[h].mass > 0) {
+        st->extra.push_back({hands_[h].link, st->held[h].mass, hands_[h].sensor_in_link * st->held[h].com});
+      }
+    }
+    UpdateCenterOfMass(*model_, st->extra, &st->data);
+    st->com = st->data.com;
+  }
+
+  Config config_;
+  PlantInfo info_;
+  const RobotModel* robot_ = nullptr;
+  std::unique_ptr<KinematicModel> model_;
+  std::unique_ptr<ComVelocityResolver> resolver_;
+  std::vector<PayloadHand> hands_;
+  Eigen::VectorXd lower_, upper_;
+};
+
+COUNTERPOISE_REGISTER_CONTROLLER(DcmStabilizer, "dcm_stabilizer",
+                                 "LIPM/DCM stabiliser with ZMP feedback and integral action, resolved by MECoM "
+                                 "or a whole-body pseudo-inverse, with optional mass augmentation");
+
+}  // namespace
+}  // namespace counterpoise
