@@ -27,6 +27,7 @@ target_compile_definitions(counterpoise_core PRIVATE
 counterpoise_add_layer(counterpoise_model model
   model/kinematics.cpp
   model/model_description.cpp
+  model/model_error.cpp
   model/payload_math.cpp
   model/robot_description.cpp
   model/wrist_kinematics.cpp

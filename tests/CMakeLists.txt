@@ -39,6 +39,7 @@ add_executable(counterpoise_tests
   unit/integrator_test.cpp
   unit/kinematics_test.cpp
   unit/balance_controller_test.cpp
+  unit/model_error_test.cpp
   unit/robot_description_test.cpp
   unit/model_description_test.cpp
   unit/stiction_contact_test.cpp

@@ -15,6 +15,7 @@ struct TopLevel {
   std::vector<std::string> plugins;
   LogConfig log;
   EstimateGateConfig estimate_gate;
+  ModelErrorConfig model_error;
 
   template <class A>
   void Visit(A& a) {
@@ -25,6 +26,9 @@ struct TopLevel {
     a("plugins", plugins, Doc("shared libraries to load before the sections are read").Path());
     a("log", log, Doc("what the run writes"));
     a("estimate_gate", estimate_gate, Doc("what the host hands the controller when a hand's estimator gives no valid estimate"));
+    a("model_error", model_error,
+      Doc("the error of the robot model that the estimators, the controller and the host's sensing see, "
+          "drawn from the seed; the plant keeps the true model"));
   }
 };
 
@@ -104,6 +108,7 @@ ExperimentConfig ReadExperiment(const YAML::Node& root, const ConfigSource& sour
   config.plugins = top.plugins;
   config.log = top.log;
   config.estimate_gate = top.estimate_gate;
+  config.model_error = top.model_error;
 
   for (std::size_t i = 0; i < top.plugins.size(); ++i) {
     try {
@@ -115,6 +120,9 @@ ExperimentConfig ReadExperiment(const YAML::Node& root, const ConfigSource& sour
   }
 
   YAML::Node resolved = WriteConfig(top);
+  // No model error is the exact model, written as no key: a run's config, and its id in a sweep,
+  // are the same with an all-zero model_error as without one.
+  if (top.model_error.IsZero()) resolved.remove("model_error");
   config.plant = ReadComponent<Plant>(source, root, "plant", false, &resolved);
   config.estimator = ReadComponent<PayloadEstimator>(source, root, "estimator", true, &resolved);
   config.controller = ReadComponent<BalanceController>(source, root, "controller", false, &resolved);

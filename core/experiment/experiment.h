@@ -11,6 +11,7 @@
 
 #include "core/framework/config.h"
 #include "core/framework/registry.h"
+#include "core/model/model_error.h"
 #include "core/sensing/host_sensing.h"
 
 namespace counterpoise {
@@ -47,6 +48,7 @@ struct ExperimentConfig {
   ComponentChoice<BalanceController> controller;
   LogConfig log;
   EstimateGateConfig estimate_gate;
+  ModelErrorConfig model_error;  ///< the robot model's error, drawn from the seed (core/model/model_error.h)
 
   std::string source_file;  ///< the file it came from, as given
   std::shared_ptr<const ConfigSource> source;  ///< the file and the overrides, for messages

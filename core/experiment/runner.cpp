@@ -48,8 +48,17 @@ int RunSummary::exit_code() const {
 Components BuildComponents(const ExperimentConfig& config) {
   Components c;
   c.plant = CreateComponent(*config.plant.entry, config.plant.config, MakeBuildContext(config, config.plant));
-  const PlantInfo* info = &c.plant->info();
-  const RobotModel* model = c.plant->robot_model();
+  if (!config.model_error.IsZero()) {
+    if (c.plant->robot_model() == nullptr) {
+      throw InputError("model_error: expected a plant with a robot model, found plant '" + config.plant.type + "'");
+    }
+    c.model_perturbation = DrawModelPerturbation(config.model_error, *c.plant->robot_model(), c.plant->info(),
+                                                 RandomStreams(config.seed));
+    c.belief_model = std::make_unique<RobotModel>(ApplyModelPerturbation(c.model_perturbation, *c.plant->robot_model()));
+    c.belief_info = std::make_unique<PlantInfo>(ApplyModelPerturbation(c.model_perturbation, c.plant->info()));
+  }
+  const PlantInfo* info = &c.robot_info();
+  const RobotModel* model = c.robot_model();
   c.estimator = CreateComponent(*config.estimator.entry, config.estimator.config,
                                 MakeBuildContext(config, config.estimator, info, model));
   c.controller = CreateComponent(*config.controller.entry, config.controller.config,
@@ -103,6 +112,22 @@ const char* FirstNonFinite(const PayloadEstimate& e) {
   return nullptr;
 }
 
+// A model error's draw as the manifest records it: each link's mass factor and CoM offset, each
+// wrist's tool mass factor.
+nlohmann::json ToJson(const ModelPerturbation& p) {
+  nlohmann::json j;
+  j["link_mass_factor"] = nlohmann::json::object();
+  j["link_com_offset_m"] = nlohmann::json::object();
+  for (std::size_t i = 0; i < p.links.size(); ++i) {
+    j["link_mass_factor"][p.links[i]] = p.link_mass_factor[i];
+    const Eigen::Vector3d& o = p.link_com_offset[i];
+    j["link_com_offset_m"][p.links[i]] = {o.x(), o.y(), o.z()};
+  }
+  j["tool_mass_factor"] = nlohmann::json::object();
+  for (std::size_t w = 0; w < p.wrists.size(); ++w) j["tool_mass_factor"][p.wrists[w]] = p.tool_mass_factor[w];
+  return j;
+}
+
 // Keeps the warnings logged during a run (by the runner or any plugin, through spdlog) for its
 // manifest, besides printing them as usual.
 class WarningCapture {
@@ -154,6 +179,7 @@ class Manifest {
     if (c.estimator->needs().ground_truth) oracles.push_back("estimator." + config.estimator.type);
     if (c.controller->needs().ground_truth) oracles.push_back("controller." + config.controller.type);
     json_["ground_truth_used_by"] = oracles;
+    if (c.belief_model) json_["model_error"] = ToJson(c.model_perturbation);
     json_["start_time"] = IsoTime(std::chrono::system_clock::now());
   }
 
@@ -218,8 +244,9 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         // The known tool beyond the sensor goes with its log, so that an offline estimate can take
         // it out as the live one does.
         std::optional<RigidBodyInertia> tool;
-        if (w < info.wrist_tool_mass.size()) {
-          tool = RigidBodyInertia{info.wrist_tool_mass[w], info.wrist_tool_com[w], info.wrist_tool_inertia[w]};
+        const PlantInfo& belief = c.robot_info();
+        if (w < belief.wrist_tool_mass.size()) {
+          tool = RigidBodyInertia{belief.wrist_tool_mass[w], belief.wrist_tool_com[w], belief.wrist_tool_inertia[w]};
         }
         const std::string& name = info.wrist_sensors[w];
         wrist_csv.push_back(std::make_unique<CsvWriter>(folder.TemporaryPath(name + ".csv"), kWristColumns,
@@ -234,7 +261,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     // estimator behind the screen, one state per wrist sensor; each hand's estimate gate; the
     // controller (docs/architecture.md).
     SensorScreen screen(wrists);
-    HostSensing host(info, c.plant->robot_model());
+    HostSensing host(info, c.robot_model());
     SensorSnapshot sensors;
     auto sense = [&]() {
       TakeRawReadings(sim->Sense(), &sensors);

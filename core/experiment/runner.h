@@ -12,8 +12,19 @@ namespace counterpoise {
 /// The components of an experiment, built from their configs (the plant first).
 struct Components {
   std::unique_ptr<Plant> plant;
+  /// The robot's belief when the experiment has a model_error: the plant's model and facts with
+  /// the drawn error (core/model/model_error.h); null without one. Declared before the components
+  /// that keep pointers into it.
+  std::unique_ptr<RobotModel> belief_model;
+  std::unique_ptr<PlantInfo> belief_info;
+  ModelPerturbation model_perturbation;  ///< the draw (empty without a model_error)
   std::unique_ptr<PayloadEstimator> estimator;
   std::unique_ptr<BalanceController> controller;
+
+  /// The model the estimators, the controller and the host's sensing see.
+  const RobotModel* robot_model() const { return belief_model ? belief_model.get() : plant->robot_model(); }
+  /// The plant's facts as they see them (the wrist tool masses with the model error).
+  const PlantInfo& robot_info() const { return belief_info ? *belief_info : plant->info(); }
 };
 
 /// Builds every component; throws InputError when one refuses its config.
