@@ -9,6 +9,7 @@ set_target_properties(counterpoise_body_resolver PROPERTIES POSITION_INDEPENDENT
 # The built-in controllers: a component library like any controller plugin.
 counterpoise_add_plugin(counterpoise_controllers KIND controller SOURCES
   com_zmp.cpp
+  dcm_stabilizer.cpp
   hold_posture.cpp)
 target_link_libraries(counterpoise_controllers PRIVATE counterpoise_body_resolver)
 counterpoise_add_builtin_component(counterpoise_controllers)

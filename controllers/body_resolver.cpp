@@ -296,4 +296,51 @@ void BodyResolver::ResolveWholeBody(const KinematicData& d, const Eigen::Vector3
   st.result.base_twist = st.x.head<6>();
 }
 
+int IntegrateJointVelocities(const Eigen::VectorXd& qd, double max_speed, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, double dt, Eigen::VectorXd* q_cmd, Eigen::VectorXd* qd_out) {
+  const double fastest = qd.cwiseAbs().maxCoeff();
+  const double scale = fastest > max_speed ? max_speed / fastest : 1.0;
+  *qd_out = scale * qd;
+  int saturated = scale < 1.0 ? 1 : 0;
+  for (int j = 0; j < q_cmd->size(); ++j) {
+    const double next = (*q_cmd)[j] + dt * (*qd_out)[j];
+    const double clamped = std::clamp(next, lower[j], upper[j]);
+    if (clamped != next) {
+      ++saturated;
+      (*qd_out)[j] = 0.0;
+    }
+    (*q_cmd)[j] = clamped;
+  }
+  return saturated;
+}
+
+void ActuatedJointLimits(const RobotDescription& robot, Eigen::VectorXd* lower, Eigen::VectorXd* upper) {
+  const int n = static_cast<int>(robot.actuated.size());
+  lower->resize(n);
+  upper->resize(n);
+  for (int j = 0; j < n; ++j) {
+    (*lower)[j] = robot.joints[robot.actuated[j]].lower;
+    (*upper)[j] = robot.joints[robot.actuated[j]].upper;
+  }
+}
+
+std::vector<PayloadHand> FindPayloadHands(const RobotModel& robot_model, const std::vector<std::string>& wrist_sensors,
+                                          const std::string& controller) {
+  const RobotDescription& robot = robot_model.robot;
+  std::vector<PayloadHand> hands;
+  for (const auto& name : wrist_sensors) {
+    PayloadHand hand;
+    hand.name = name;
+    for (const auto& s : robot_model.description.sensors) {
+      if (s.name == name) {
+        hand.link = robot.FindLink(s.link);
+        hand.sensor_in_link = Pose::FromXyzRpy(s.position, s.rpy);
+      }
+    }
+    if (hand.link < 0) throw InputError("controller " + controller + ": the model has no sensor named '" + name + "'");
+    hands.push_back(hand);
+  }
+  return hands;
+}
+
 }  // namespace counterpoise

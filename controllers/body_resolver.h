@@ -86,4 +86,25 @@ class BodyResolver {
   int base_ = -1, other_leg_ = -1, root_ = -1;
 };
 
+/// Scales `qd` down as a whole to `max_speed` (so the motion keeps its direction), integrates it
+/// over dt into q_cmd and clamps q_cmd to [lower, upper], zeroing the velocity of a clamped joint.
+/// Returns how many limits were hit (the speed limit counts once).
+int IntegrateJointVelocities(const Eigen::VectorXd& qd, double max_speed, const Eigen::VectorXd& lower,
+                             const Eigen::VectorXd& upper, double dt, Eigen::VectorXd* q_cmd, Eigen::VectorXd* qd_out);
+
+/// The actuated joints' position limits of `robot`, in the order of the actuated joints.
+void ActuatedJointLimits(const RobotDescription& robot, Eigen::VectorXd* lower, Eigen::VectorXd* upper);
+
+/// A payload hand, named by its wrist sensor: the link the held object rides on.
+struct PayloadHand {
+  std::string name;  ///< its wrist sensor
+  int link = -1;     ///< the sensor's link, which the held object rides on
+  Pose sensor_in_link;
+};
+
+/// The payload hands in the plant's wrist order (PlantInfo::wrist_sensors), from the description's
+/// sensors; an unknown sensor is an InputError naming `controller`.
+std::vector<PayloadHand> FindPayloadHands(const RobotModel& robot, const std::vector<std::string>& wrist_sensors,
+                                          const std::string& controller);
+
 }  // namespace counterpoise

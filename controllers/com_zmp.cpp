@@ -102,10 +102,7 @@ class ComZmpController final : public BalanceController {
   using Config = ComZmpConfig;
 
   // A payload hand, named by its wrist sensor.
-  struct Hand {
-    std::string name;  // its wrist sensor
-    int link = -1;     // the sensor's link, which the held object rides on
-    Pose sensor_in_link;
+  struct Hand : PayloadHand {
     RigidBodyInertia tool;  // the known part beyond the sensor (hand, basket): wrench_offset
   };
 
@@ -123,28 +120,14 @@ class ComZmpController final : public BalanceController {
     options.damping = config.damping;
     options.k_posture = config.k_posture;
     resolver_ = std::make_unique<BodyResolver>(*robot_, *model_, options, context);
-    const RobotDescription& robot = robot_->robot;
-    const ModelDescription& desc = robot_->description;
     // Each held object rides on its hand's sensor link (the hands in the plant's wrist order).
-    for (const auto& name : info_.wrist_sensors) {
+    for (const PayloadHand& found : FindPayloadHands(*robot_, info_.wrist_sensors, "com_zmp")) {
       Hand hand;
-      hand.name = name;
-      for (const auto& s : desc.sensors) {
-        if (s.name == name) {
-          hand.link = robot.FindLink(s.link);
-          hand.sensor_in_link = Pose::FromXyzRpy(s.position, s.rpy);
-        }
-      }
-      if (hand.link < 0) throw InputError("controller com_zmp: the model has no sensor named '" + name + "'");
+      static_cast<PayloadHand&>(hand) = found;
       hand.tool = ResolveTool(ToolConfig{}, &info_, hands_.size());
       hands_.push_back(hand);
     }
-    lower_.resize(model_->num_joints());
-    upper_.resize(model_->num_joints());
-    for (int j = 0; j < model_->num_joints(); ++j) {
-      lower_[j] = robot.joints[robot.actuated[j]].lower;
-      upper_[j] = robot.joints[robot.actuated[j]].upper;
-    }
+    ActuatedJointLimits(robot_->robot, &lower_, &upper_);
   }
 
   // What the controller holds of one payload hand's estimate.
@@ -297,20 +280,7 @@ class ComZmpController final : public BalanceController {
 
     const Eigen::VectorXd& qd =
         resolver_->Resolve(st.data, com_velocity, omega, st.q0, st.q_cmd, st.work.get()).joint_velocity;
-    // Speed limit (scaled as a whole, so the motion keeps its direction), then joint limits.
-    const double fastest = qd.cwiseAbs().maxCoeff();
-    const double scale = fastest > config_.max_joint_speed ? config_.max_joint_speed / fastest : 1.0;
-    st.qd = scale * qd;
-    st.saturated = scale < 1.0 ? 1 : 0;
-    for (int j = 0; j < st.q_cmd.size(); ++j) {
-      const double next = st.q_cmd[j] + dt * st.qd[j];
-      const double clamped = std::clamp(next, lower_[j], upper_[j]);
-      if (clamped != next) {
-        ++st.saturated;
-        st.qd[j] = 0.0;
-      }
-      st.q_cmd[j] = clamped;
-    }
+    st.saturated = IntegrateJointVelocities(qd, config_.max_joint_speed, lower_, upper_, dt, &st.q_cmd, &st.qd);
     command->q = st.q_cmd;
     command->qd = st.qd;
   }

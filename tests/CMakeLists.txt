@@ -40,6 +40,7 @@ add_executable(counterpoise_tests
   unit/kinematics_test.cpp
   unit/balance_controller_test.cpp
   unit/mecom_test.cpp
+  unit/model_error_test.cpp
   unit/robot_description_test.cpp
   unit/model_description_test.cpp
   unit/stiction_contact_test.cpp
