@@ -11,7 +11,9 @@ Every key is optional.
 
 A run of a humanoid carrying a load (trace columns true_com_*, zmp_*, true_pelvis_* and a load
 direction, from metrics.json or from the basket's position at t = 0) gives the paper's Figs. 4-6:
-  plot_com_zmp.png   true CoM and measured ZMP along the load direction, reference subtracted
+  plot_com_zmp.png   true CoM and measured ZMP along the load direction, reference subtracted, and
+                     the model CoM (the controller's trace column ctrl_com_*: what the robot
+                     computes, all a real robot's plot can show) when the run has one
   plot_pelvis.png    the pelvis along the load direction, reference subtracted
   plot_mass.png      estimated against true payload mass (when the trace has them)
   plot_overview.png  the three stacked on one time axis
@@ -163,10 +165,16 @@ def draw_com_zmp(ax, trace, u, duration):
     t = trace["t"]
     ax.plot(t, along(trace, "zmp", u, duration), color="tab:blue", lw=0.8, label="measured ZMP")
     ax.plot(t, along(trace, "true_com", u, duration), color="black", lw=1.4, label="true CoM")
+    if "ctrl_com_x" in trace and "ctrl_com_y" in trace:
+        # What the robot computes (the paper's figures can show nothing else): without
+        # augmentation it misses the load, with augmentation it holds the estimated one.
+        ax.plot(t, along(trace, "ctrl_com", u, duration), color="tab:red", lw=1.0, ls="--",
+                label="model CoM (robot's)")
     ax.axhline(0.0, color="grey", lw=0.6)
     at_least(ax, MIN_HALF_SPAN_MM)
     ax.set_ylabel("toward the load [mm]")
-    ax.set_title("CoM and ZMP along the load direction (reference subtracted)", fontsize=9, loc="left")
+    ax.set_title("CoM (true and model) and ZMP along the load direction (reference subtracted)", fontsize=9,
+                 loc="left")
 
 
 def draw_pelvis(ax, trace, u, duration):
@@ -288,8 +296,8 @@ def main():
     except json.JSONDecodeError as error:
         sys.exit(f"plot_run.py: --spec: not valid JSON: {error}")
 
-    wanted = ["t", "zmp_x", "zmp_y", "true_com_x", "true_com_y", "true_pelvis_x", "true_pelvis_y",
-              "true_basket_x", "true_basket_y", "est_mass", "true_payload_mass"]
+    wanted = ["t", "zmp_x", "zmp_y", "true_com_x", "true_com_y", "ctrl_com_x", "ctrl_com_y", "true_pelvis_x",
+              "true_pelvis_y", "true_basket_x", "true_basket_y", "est_mass", "true_payload_mass"]
     try:
         trace = read_trace(os.path.join(args.run_dir, "trace.csv"), wanted)
         metrics = read_json(os.path.join(args.run_dir, "metrics.json"))

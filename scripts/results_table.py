@@ -6,14 +6,17 @@ Usage: results_table.py [--results DIR] [--docs]
 Reads DIR/<condition>/metrics.json (and manifest.json) of each condition, prints the table
 condition | quantity | paper | Counterpoise | agrees, writes it with the figure paths to
 DIR/summary.md and, with --docs, copies each condition's plot_overview.png to
-docs/figures/<condition>.png and rewrites the part of docs/results.md between its two marker
-comments. A condition whose experiment file does not exist yet, or that has no complete run, is
-listed as pending.
+docs/figures/<condition>.png and rewrites the parts of docs/results.md and README.md between their
+two marker comments. A condition whose experiment file does not exist yet, or that has no complete
+run, is listed as pending.
 
-The quantities are the metrics' shifts toward the load at full load (the last 2 s before the
-first unload, from the reference: the mean over 1.0-2.5 s), along the load direction (the
-horizontal direction from the CoM to the basket at t = 0): com_, zmp_ and
-pelvis_shift_toward_load_plateau_m.
+The quantities are the metrics (docs/metrics.md): the shifts toward the load at full load (the
+last 2 s before the first unload, from the reference: the mean over 1.0-2.5 s), along the load
+direction (the horizontal direction from the CoM to the basket at t = 0): com_, zmp_ and
+pelvis_shift_toward_load_plateau_m; and the largest deviations of the true CoM and the measured
+ZMP from their references, in steady state (com_, zmp_deviation_steady_max_m) and at any time
+from 1 s on, the loads included (com_, zmp_deviation_max_m). The "paper" column quotes section IV
+of the paper and nothing else.
 """
 
 import argparse
@@ -26,22 +29,43 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BEGIN_MARKER = "<!-- results:begin"
 END_MARKER = "<!-- results:end -->"
 
-QUANTITIES = [("com", "CoM"), ("zmp", "ZMP"), ("pelvis", "pelvis")]
+# (key, label, metric, signed): shifts are signed (positive toward the load), deviations are
+# distances.
+QUANTITIES = [
+    ("com", "CoM shift at full load", "com_shift_toward_load_plateau_m", True),
+    ("zmp", "ZMP shift at full load", "zmp_shift_toward_load_plateau_m", True),
+    ("pelvis", "pelvis shift at full load", "pelvis_shift_toward_load_plateau_m", True),
+    ("com_steady", "CoM deviation, steady", "com_deviation_steady_max_m", False),
+    ("zmp_steady", "ZMP deviation, steady", "zmp_deviation_steady_max_m", False),
+    ("com_peak", "CoM deviation, peak", "com_deviation_max_m", False),
+    ("zmp_peak", "ZMP deviation, peak", "zmp_deviation_max_m", False),
+]
 
-# What the paper reports (section IV) and the loose test of agreement applied here, in millimetres.
-# A test gets (value_mm, results) and returns True/False, or None when the paper states nothing.
+NOT_STATED = "not stated"
+# What the paper says (section IV), quoted, and the loose test of agreement applied here, in
+# millimetres. A test gets (value_mm, results) and returns True/False, or None when the paper
+# states nothing.
+FIG4_SHIFT = "\u201cabout 1.5cm deviation\u201d (3.5 kg)"
+FIG5_SHIFT = "\u201cthe CoM-ZMP moves toward the loaded objects\u201d"
+FIG6_WITHIN = "\u201cwithin about 5mm\u201d"
 CONDITIONS = [
     {
         "name": "fig4_no_control",
         "label": "no control (Fig. 4)",
         "figure": "Fig. 4",
         "about": "Every joint holds its posture; nothing reacts to the load.",
-        "paper": {"com": "\u2248 +15 mm", "zmp": "\u2248 +15 mm", "pelvis": "\u2248 0"},
-        "criterion": {"com": "+10 to +20 mm", "zmp": "+10 to +20 mm", "pelvis": "within \u00b13 mm"},
+        # The 1.5 cm is the deviation at full load, which is also the largest one.
+        "paper": {"com": FIG4_SHIFT, "zmp": FIG4_SHIFT,
+                  "pelvis": "\u201cthe pelvis position of the humanoid is not changed\u201d",
+                  "com_peak": FIG4_SHIFT, "zmp_peak": FIG4_SHIFT},
+        "criterion": {"com": "+10 to +20 mm", "zmp": "+10 to +20 mm", "pelvis": "within \u00b13 mm",
+                      "com_peak": "10 to 20 mm", "zmp_peak": "10 to 20 mm"},
         "test": {
             "com": lambda v, r: 10.0 <= v <= 20.0,
             "zmp": lambda v, r: 10.0 <= v <= 20.0,
             "pelvis": lambda v, r: abs(v) <= 3.0,
+            "com_peak": lambda v, r: 10.0 <= v <= 20.0,
+            "zmp_peak": lambda v, r: 10.0 <= v <= 20.0,
         },
     },
     {
@@ -49,37 +73,37 @@ CONDITIONS = [
         "label": "control, no augmentation (Fig. 5)",
         "figure": "Fig. 5",
         "about": "CoM-ZMP control, the load not included in the model's CoM.",
-        "paper": {"com": "toward the load, more than with no control",
-                  "zmp": "toward the load, more than with no control", "pelvis": "not stated"},
-        "criterion": {"com": "more than the no-control run", "zmp": "more than the no-control run",
-                      "pelvis": "\u2014"},
+        "paper": {"com": FIG5_SHIFT, "zmp": FIG5_SHIFT},
+        "criterion": {"com": "toward the load (> 0)", "zmp": "toward the load (> 0)"},
         "test": {
-            "com": lambda v, r: more_than_no_control(v, r, "com"),
-            "zmp": lambda v, r: more_than_no_control(v, r, "zmp"),
-            "pelvis": lambda v, r: None,
+            "com": lambda v, r: v > 0.0,
+            "zmp": lambda v, r: v > 0.0,
         },
     },
     {
         "name": "fig6_control_augmentation",
         "label": "control with augmentation (Fig. 6)",
         "figure": "Fig. 6",
-        "about": "CoM-ZMP control with the estimated load as a virtual link of the robot.",
-        "paper": {"com": "within \u2248 5 mm", "zmp": "within \u2248 5 mm", "pelvis": "\u2248 \u221220 mm (away from the load)"},
-        "criterion": {"com": "within \u00b15 mm", "zmp": "within \u00b15 mm", "pelvis": "\u221230 to \u221210 mm"},
+        "about": "CoM-ZMP control with the estimated load as a virtual link of the robot: the paper's "
+                 "method alone (no feed-forward of estimate changes).",
+        "paper": {"com": FIG6_WITHIN, "zmp": FIG6_WITHIN,
+                  "pelvis": "\u201cabout 2cm\u201d \u201cin the opposite direction of the loaded objects\u201d",
+                  "com_steady": FIG6_WITHIN, "zmp_steady": FIG6_WITHIN, "com_peak": FIG6_WITHIN,
+                  "zmp_peak": FIG6_WITHIN},
+        "criterion": {"com": "within \u00b15 mm", "zmp": "within \u00b15 mm", "pelvis": "\u221230 to \u221210 mm",
+                      "com_steady": "\u2264 5 mm", "zmp_steady": "\u2264 5 mm", "com_peak": "\u2264 5 mm",
+                      "zmp_peak": "\u2264 5 mm"},
         "test": {
             "com": lambda v, r: abs(v) <= 5.0,
             "zmp": lambda v, r: abs(v) <= 5.0,
             "pelvis": lambda v, r: -30.0 <= v <= -10.0,
+            "com_steady": lambda v, r: v <= 5.0,
+            "zmp_steady": lambda v, r: v <= 5.0,
+            "com_peak": lambda v, r: v <= 5.0,
+            "zmp_peak": lambda v, r: v <= 5.0,
         },
     },
 ]
-
-
-def more_than_no_control(value_mm, results, quantity):
-    reference = results.get("fig4_no_control", {}).get("shifts_mm", {}).get(quantity)
-    if reference is None:
-        return value_mm > 0.0 if value_mm is not None else None
-    return value_mm > reference
 
 
 def read_json(path):
@@ -112,8 +136,8 @@ def collect(results_dir):
             entry["state"] = "ok"
             outcome = metrics.get("outcome", "?")
             entry["note"] = "" if outcome == "completed" else f"{outcome} at {metrics.get('outcome_time_s', 0):.2f} s"
-            for q, _ in QUANTITIES:
-                value = metrics.get(f"{q}_shift_toward_load_plateau_m")
+            for q, _, metric, _ in QUANTITIES:
+                value = metrics.get(metric)
                 if isinstance(value, (int, float)):
                     entry["shifts_mm"][q] = 1000.0 * value
             entry["commit"] = manifest.get("git_commit", "")[:7]
@@ -129,9 +153,9 @@ def rows(results):
     out = []
     for c in CONDITIONS:
         entry = results[c["name"]]
-        for i, (q, quantity) in enumerate(QUANTITIES):
+        for i, (q, quantity, _, signed) in enumerate(QUANTITIES):
             label = c["label"] if i == 0 else ""
-            paper = c["paper"][q]
+            paper = c["paper"].get(q, NOT_STATED)
             if entry["state"] != "ok":
                 out.append((label, quantity, paper, entry["note"] if i == 0 else "", ""))
                 continue
@@ -139,10 +163,11 @@ def rows(results):
             if value is None:
                 out.append((label, quantity, paper, "(no metric)", ""))
                 continue
-            text = f"{value:+.1f} mm"
+            text = f"{value:+.1f} mm" if signed else f"{value:.1f} mm"
             if entry["note"]:
                 text += f" ({entry['note']})"
-            verdict = c["test"][q](value, results)
+            test = c["test"].get(q)
+            verdict = test(value, results) if test else None
             if entry["note"]:
                 verdict = False
             agrees = "\u2014" if verdict is None else ("yes" if verdict else "no")
@@ -150,7 +175,7 @@ def rows(results):
     return out
 
 
-HEADER = ("condition", "shift toward the load", "paper", "Counterpoise", "agrees")
+HEADER = ("condition", "quantity", "paper", "Counterpoise", "agrees")
 
 
 def text_table(table):
@@ -169,13 +194,18 @@ def markdown_table(table):
 def criteria_text():
     parts = []
     for c in CONDITIONS:
-        tests = ", ".join(f"{label} {c['criterion'][q]}" for q, label in QUANTITIES
-                          if c["criterion"][q] != "\u2014")
+        tests = ", ".join(f"{label} {c['criterion'][q]}" for q, label, _, _ in QUANTITIES if q in c["criterion"])
         parts.append(f"{c['figure']}: {tests}")
     return ("Shifts are along the load direction, at full load (the last 2 s before the first unload), "
-            "from the reference (the mean over 1.0\u20132.5 s); positive is toward the load. "
-            "\"agrees\" applies loose tests to the paper's statements \u2014 " + "; ".join(parts) +
-            "; any run that did not complete disagrees.")
+            "from the reference (the mean over 1.0\u20132.5 s); positive is toward the load. Deviations "
+            "are the largest distances of the true CoM and the measured ZMP from their references: "
+            "\u201csteady\u201d from 1 s after each load or unload on, \u201cpeak\u201d at any time "
+            "from 1 s on, the 0.5 s loads included (docs/metrics.md). The paper column quotes the "
+            "paper's section IV; \u201cnot stated\u201d where it says nothing. \u201cagrees\u201d "
+            "applies loose tests to those statements \u2014 " + "; ".join(parts) +
+            "; any run that did not complete disagrees. Fig. 4's \u2248 1.5 cm is calibrated, not "
+            "reproduced: the model's basket is placed where 3.5 kg shifts the CoM by about that much "
+            "(docs/model.md, \u201cBasket placement and the 3.5 kg shift\u201d).")
 
 
 def summary_markdown(results, table):
@@ -212,6 +242,50 @@ def docs_section(results, table):
     return "\n".join(lines)
 
 
+README_PAPER = {
+    "fig4_no_control": "CoM and ZMP \u201cabout 1.5cm\u201d toward the load, pelvis \u201cnot changed\u201d",
+    "fig5_control_no_augmentation": "\u201cthe CoM-ZMP moves toward the loaded objects\u201d",
+    "fig6_control_augmentation": "CoM and ZMP \u201cwithin about 5mm\u201d, pelvis \u201cabout 2cm\u201d away",
+}
+
+
+def readme_section(results):
+    """The README's short table: one row per condition, the CoM / ZMP pairs and the pelvis."""
+    def pair(entry, a, b, signed):
+        values = [entry["shifts_mm"].get(a), entry["shifts_mm"].get(b)]
+        if any(v is None for v in values):
+            return "\u2014"
+        fmt = "{:+.1f}" if signed else "{:.1f}"
+        return " / ".join(fmt.format(v) for v in values) + " mm"
+
+    lines = ["| condition | paper | CoM / ZMP at full load | steady CoM / ZMP | peak CoM / ZMP | pelvis |",
+             "|---|---|---|---|---|---|"]
+    for c in CONDITIONS:
+        entry = results[c["name"]]
+        if entry["state"] != "ok":
+            lines.append(f"| {c['label']} | {README_PAPER[c['name']]} | {entry['note']} | | | |")
+            continue
+        pelvis = entry["shifts_mm"].get("pelvis")
+        lines.append(f"| {c['label']} | {README_PAPER[c['name']]} | {pair(entry, 'com', 'zmp', True)} | "
+                     f"{pair(entry, 'com_steady', 'zmp_steady', False)} | {pair(entry, 'com_peak', 'zmp_peak', False)} | "
+                     + (f"{pelvis:+.1f} mm" if pelvis is not None else "\u2014") + " |")
+    return "\n".join(lines) + "\n"
+
+
+def replace_between_markers(path, section):
+    with open(path) as f:
+        text = f.read()
+    begin, end = text.find(BEGIN_MARKER), text.find(END_MARKER)
+    if begin < 0 or end < begin:
+        sys.exit(f"results_table.py: {path}: expected the markers '{BEGIN_MARKER} ... -->' and '{END_MARKER}'")
+    begin = text.index("\n", begin) + 1
+    text = text[:begin] + "\n" + section + "\n" + text[end:]
+    with open(path + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(path + ".tmp", path)
+    print(f"results_table: rewrote the generated part of {os.path.relpath(path, ROOT)}", file=sys.stderr)
+
+
 def update_docs(results, table):
     figures = os.path.join(ROOT, "docs", "figures")
     os.makedirs(figures, exist_ok=True)
@@ -223,25 +297,16 @@ def update_docs(results, table):
             shutil.copyfile(source, target + ".tmp")
             os.replace(target + ".tmp", target)
             print(f"results_table: copied {source} to {os.path.relpath(target, ROOT)}", file=sys.stderr)
-    path = os.path.join(ROOT, "docs", "results.md")
-    with open(path) as f:
-        text = f.read()
-    begin, end = text.find(BEGIN_MARKER), text.find(END_MARKER)
-    if begin < 0 or end < begin:
-        sys.exit(f"results_table.py: {path}: expected the markers '{BEGIN_MARKER} ... -->' and '{END_MARKER}'")
-    begin = text.index("\n", begin) + 1
-    text = text[:begin] + "\n" + docs_section(results, table) + "\n" + text[end:]
-    with open(path + ".tmp", "w") as f:
-        f.write(text)
-    os.replace(path + ".tmp", path)
-    print(f"results_table: rewrote the generated part of {os.path.relpath(path, ROOT)}", file=sys.stderr)
+    replace_between_markers(os.path.join(ROOT, "docs", "results.md"), docs_section(results, table))
+    replace_between_markers(os.path.join(ROOT, "README.md"), readme_section(results))
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--results", default="results", help="folder holding one result folder per condition")
     parser.add_argument("--docs", action="store_true",
-                        help="also copy the figures to docs/figures/ and rewrite docs/results.md's table section")
+                        help="also copy the figures to docs/figures/ and rewrite the generated parts of "
+                             "docs/results.md and README.md")
     args = parser.parse_args()
 
     results = collect(args.results)
