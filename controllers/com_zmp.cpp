@@ -123,6 +123,10 @@ class ComZmpController final : public BalanceController {
     options.damping = config.damping;
     options.k_posture = config.k_posture;
     resolver_ = std::make_unique<BodyResolver>(*robot_, *model_, options, context);
+    reference_ = config.reference == "shift"           ? Reference::kShift
+                 : config.reference == "wrench_offset" ? Reference::kWrenchOffset
+                                                       : Reference::kFixed;
+    feedforward_ = config.augmentation && config.augmentation_feedforward > 0;
     const RobotDescription& robot = robot_->robot;
     const ModelDescription& desc = robot_->description;
     // Each held object rides on its hand's sensor link (the hands in the plant's wrist order).
@@ -215,7 +219,7 @@ class ComZmpController final : public BalanceController {
         st.com_sum += st.com;
         if (s.zmp.valid) st.zmp_sum += s.zmp.position;
         ++st.samples;
-        if (config_.reference == "wrench_offset" && MeasureHandWrenches(s, &st)) {
+        if (reference_ == Reference::kWrenchOffset && MeasureHandWrenches(s, &st)) {
           st.hand_moment_sum += st.hand_moment;
           st.hand_force_sum += st.hand_force;
           ++st.hand_samples;
@@ -237,20 +241,20 @@ class ComZmpController final : public BalanceController {
       if (st.hand_samples > 0) {
         st.hand_moment_ref = st.hand_moment_sum / st.hand_samples;
         st.hand_force_ref = st.hand_force_sum / st.hand_samples;
-      } else if (config_.reference == "wrench_offset" && MeasureHandWrenches(s, &st)) {
+      } else if (reference_ == Reference::kWrenchOffset && MeasureHandWrenches(s, &st)) {
         st.hand_moment_ref = st.hand_moment;
         st.hand_force_ref = st.hand_force;
       }
     }
 
     // Eq. 5, horizontally, errors desired − actual; the CoM height is held.
-    if (config_.reference == "shift") {
+    if (reference_ == Reference::kShift) {
       // The previous approach: the reference CoM is moved away from the ZMP deviation for as
       // long as there is one (integral action), until the measured ZMP is back at its reference.
       // It converges for K_G > K_z, with time constant (K_G − K_z)/(k_shift·K_G) (docs/mecom.md).
       st.shift += dt * config_.k_shift * ((s.zmp.valid ? s.zmp.position : st.zmp_ref) - st.zmp_ref);
       st.offset = -st.shift;
-    } else if (config_.reference == "wrench_offset" && MeasureHandWrenches(s, &st)) {
+    } else if (reference_ == Reference::kWrenchOffset && MeasureHandWrenches(s, &st)) {
       // Statics of robot and held objects about the ZMP reference P on the floor: the robot's
       // weight M·g at its CoM balances the change of the hands' moment about P since the
       // reference window, ΔΓ_P = ΔM_O − P × ΔF; so the CoM reference moves by
@@ -271,8 +275,9 @@ class ComZmpController final : public BalanceController {
     // ZMP budgets allow, braking so as to arrive at rest, and eq. 5 corrects the rest. Speeding
     // up away from the load pushes the ZMP toward it, on top of the load itself, so that is held
     // to the tight budget; braking pulls the ZMP back, so it may be harder, which lets the body
-    // run faster for the same distance (docs/mecom.md, "Choosing the gains").
-    if (dt > 0) {
+    // run faster for the same distance (docs/mecom.md, "Choosing the gains"). The feed-forward
+    // variant only: without it nothing is ever pending.
+    if (feedforward_ && dt > 0) {
       // ω² = g / CoM height above the support foot.
       const double foot_z = st.data.pose[resolver_->support_foot_link()].translation.z();
       const double omega2 = info_.gravity / std::max(0.1, st.com_ref.z() - foot_z);
@@ -372,7 +377,7 @@ class ComZmpController final : public BalanceController {
 
     // Only a change of an estimate itself is a change of the load: switching augmentation off
     // or on (the host's estimate gate) moves the model CoM but not the robot, and is not fed forward.
-    if (config_.augmentation && config_.augmentation_feedforward > 0) {
+    if (feedforward_) {
       for (std::size_t h = 0; h < hands_.size(); ++h) {
         HandState& hs = st->hands[h];
         if (hs.augmenting && hs.ff_has && st->started) {
@@ -436,6 +441,10 @@ class ComZmpController final : public BalanceController {
   // MECoM or the whole-body baseline, chosen once by config.resolver: it turns the CoM velocity and
   // the pelvis angular velocity into joint velocities, in the state's work space.
   std::unique_ptr<BodyResolver> resolver_;
+  // config.reference and whether the feed-forward variant is on, decided once.
+  enum class Reference { kFixed, kShift, kWrenchOffset };
+  Reference reference_ = Reference::kFixed;
+  bool feedforward_ = false;
   std::vector<Hand> hands_;  // the plant's wrist sensors, in order
   Eigen::VectorXd lower_, upper_;
 };
