@@ -56,7 +56,7 @@ struct PushConfig {
 };
 
 struct HumanoidNoiseConfig {
-  NoiseConfig ft_force, ft_torque, encoder, encoder_velocity, gyro, accelerometer;
+  NoiseConfig ft_force, ft_torque, encoder, encoder_velocity, gyro, accelerometer, imu_tilt;
 
   template <class A>
   void Visit(A& a) {
@@ -66,6 +66,9 @@ struct HumanoidNoiseConfig {
     a("encoder_velocity", encoder_velocity, Doc("joint velocities [rad/s]"));
     a("gyro", gyro, Doc("IMU angular velocity [rad/s]"));
     a("accelerometer", accelerometer, Doc("IMU specific force [m/s²]"));
+    a("imu_tilt", imu_tilt,
+      Doc("error of the IMU's orientation about each horizontal world axis, the tilt its attitude "
+          "filter gets wrong (docs/faults.md, \"Realism\") [rad]"));
   }
 };
 
@@ -109,6 +112,7 @@ struct HumanoidConfig {
   std::vector<PayloadEventConfig> payloads;
   PushConfig push;
   HumanoidNoiseConfig noise;
+  int latency_ticks = 0;
   SensorFaultsConfig faults;
   FallConfig fall;
 
@@ -136,6 +140,9 @@ struct HumanoidConfig {
     a.Check(CheckSchedule(payloads).empty(), "payloads", CheckSchedule(payloads));
     a("push", push, Doc("an external force on the pelvis"));
     a("noise", noise, Doc("sensor noise"));
+    a("latency_ticks", latency_ticks,
+      Doc("every reading (encoders, IMU, F/T) reaches the host this many control ticks after it was "
+          "measured; the F/T stamps keep the time of measurement (docs/faults.md, \"Realism\")").Min(0).Max(1000));
     a("faults", faults, Doc("sensor faults and bumps injected into the run, seeded (docs/faults.md)"));
     a("fall", fall, Doc("what counts as a fall"));
   }

@@ -28,6 +28,9 @@ SensorReadout::SensorReadout(const HumanoidPlant& plant, const RandomStreams& ra
       velocity_noise_(plant.config().noise.encoder_velocity, random.Stream("encoder_velocity")),
       gyro_noise_(plant.config().noise.gyro, random.Stream("imu.gyro")),
       accel_noise_(plant.config().noise.accelerometer, random.Stream("imu.accelerometer")),
+      tilt_noise_(plant.config().noise.imu_tilt, random.Stream("imu.tilt")),
+      tilted_(plant.config().noise.imu_tilt.white > 0 || plant.config().noise.imu_tilt.bias != 0),
+      delayed_(static_cast<std::size_t>(plant.config().latency_ticks) + 1),
       faults_(plant.faults().Start(random)),
       delivered_stamp_(plant.sensors().size(), 0.0) {
   for (const auto& s : plant.sensors()) {
@@ -37,6 +40,18 @@ SensorReadout::SensorReadout(const HumanoidPlant& plant, const RandomStreams& ra
 }
 
 SensorSnapshot SensorReadout::Read(const SimTK::State& state) {
+  if (delayed_.size() == 1) return Measure(state);
+  const std::size_t slots = delayed_.size();
+  const double now = state.getTime();
+  delayed_[reads_ % slots] = Measure(state);
+  const std::size_t measured = reads_ < slots - 1 ? 0 : reads_ - (slots - 1);
+  ++reads_;
+  SensorSnapshot s = delayed_[measured % slots];
+  s.t = now;
+  return s;
+}
+
+SensorSnapshot SensorReadout::Measure(const SimTK::State& state) {
   const auto& system = plant_.system();
   system.realize(state, SimTK::Stage::Acceleration);
   plant_.matter().calcMobilizerReactionForces(state, reactions_);
@@ -84,6 +99,14 @@ SensorSnapshot SensorReadout::Read(const SimTK::State& state) {
   const SimTK::Rotation& R = imu.getBodyRotation(state);
   const SimTK::Quaternion quat = R.convertRotationToQuaternion();
   s.imu.orientation = Eigen::Quaterniond(quat[0], quat[1], quat[2], quat[3]);
+  if (tilted_) {
+    // The attitude filter's error, a rotation about the world's horizontal axes.
+    const double about_x = tilt_noise_.Apply(0.0);
+    const double about_y = tilt_noise_.Apply(0.0);
+    s.imu.orientation = (Eigen::AngleAxisd(about_x, Eigen::Vector3d::UnitX()) *
+                         Eigen::AngleAxisd(about_y, Eigen::Vector3d::UnitY()) * s.imu.orientation)
+                            .normalized();
+  }
   const Vec3 w = ~R * imu.getBodyAngularVelocity(state);
   const Vec3 a = ~R * (imu.getBodyOriginAcceleration(state) - Vec3(0, 0, -HumanoidPlant::kGravity));
   for (int k = 0; k < 3; ++k) {

@@ -36,11 +36,18 @@ class SensorReadout {
   SensorReadout(const HumanoidPlant& plant, const RandomStreams& random);
 
   /// What every sensor reads in `state`, with noise and faults.
+  /// With latency_ticks = L, the readings measured L reads ago (the first ones until there are
+  /// L), at this read's time: one read per control tick.
   SensorSnapshot Read(const SimTK::State& state);
 
  private:
+  SensorSnapshot Measure(const SimTK::State& state);
+
   const HumanoidPlant& plant_;
-  NoiseSource encoder_noise_, velocity_noise_, gyro_noise_, accel_noise_;
+  NoiseSource encoder_noise_, velocity_noise_, gyro_noise_, accel_noise_, tilt_noise_;
+  bool tilted_ = false;                 // imu_tilt has a bias or noise
+  std::vector<SensorSnapshot> delayed_;  // latency: the last latency_ticks + 1 readings, a ring
+  std::size_t reads_ = 0;
   SensorFaults::Run faults_;
   std::vector<double> delivered_stamp_;  // per F/T sensor: the time stamp of the last reading
   std::vector<NoiseSource> ft_force_noise_, ft_torque_noise_;

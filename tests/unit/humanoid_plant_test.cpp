@@ -416,3 +416,82 @@ TEST(HumanoidPlant, EachHandInUseHasItsWristSampleToolAndTruth) {
 
 }  // namespace
 }  // namespace counterpoise
+
+namespace counterpoise {
+namespace {
+
+// Two plants of the same run, one with `plant_keys` added: same seed, so they move alike.
+struct PlantPair {
+  Components plain, changed;
+  std::unique_ptr<PlantSimulation> a, b;
+  RandomStreams random{3};
+};
+
+std::unique_ptr<PlantPair> MakePlantPair(const std::string& plant_keys) {
+  auto pair = std::make_unique<PlantPair>();
+  const auto dir = testing::FreshDir("plant_pair");
+  testing::WriteText(dir / "plain.yaml", HumanoidYaml("mahru", 1.0));
+  testing::WriteText(dir / "changed.yaml", HumanoidYaml("mahru", 1.0, plant_keys));
+  pair->plain = BuildComponents(LoadExperiment((dir / "plain.yaml").string(), {}));
+  pair->changed = BuildComponents(LoadExperiment((dir / "changed.yaml").string(), {}));
+  pair->a = pair->plain.plant->AllocateState(RunContext{&pair->random});
+  pair->b = pair->changed.plant->AllocateState(RunContext{&pair->random});
+  return pair;
+}
+
+// imu_tilt's bias rotates the IMU's orientation about the world's x and then y axis by exactly the
+// bias; its white noise has the configured standard deviation about each axis.
+TEST(HumanoidSensors, ImuTiltBiasAndNoise) {
+  const double bias = 0.004;
+  auto biased = MakePlantPair("    noise: {imu_tilt: {bias: 0.004}}\n");
+  ASSERT_TRUE(biased->a->AdvanceTo(0.01).ok());
+  ASSERT_TRUE(biased->b->AdvanceTo(0.01).ok());
+  const Eigen::Quaterniond truth = biased->a->Sense().imu.orientation;
+  const Eigen::Quaterniond tilted = biased->b->Sense().imu.orientation;
+  const Eigen::Quaterniond expected = Eigen::AngleAxisd(bias, Eigen::Vector3d::UnitX()) *
+                                      Eigen::AngleAxisd(bias, Eigen::Vector3d::UnitY()) * truth;
+  EXPECT_LT(expected.angularDistance(tilted), 1e-12) << "tilt off by " << expected.angularDistance(tilted) << " rad";
+
+  const double white = 0.002;
+  auto noisy = MakePlantPair("    noise: {imu_tilt: {white: 0.002}}\n");
+  const int n = 400;
+  double sum_x = 0.0, sum_xx = 0.0;
+  for (int k = 1; k <= n; ++k) {
+    ASSERT_TRUE(noisy->a->AdvanceTo(k * 1e-3).ok());
+    ASSERT_TRUE(noisy->b->AdvanceTo(k * 1e-3).ok());
+    const Eigen::Matrix3d error =
+        noisy->b->Sense().imu.orientation.toRotationMatrix() * noisy->a->Sense().imu.orientation.toRotationMatrix().transpose();
+    const double about_x = std::atan2(error(2, 1), error(2, 2));  // Rx·Ry: the x angle from row 2
+    sum_x += about_x;
+    sum_xx += about_x * about_x;
+  }
+  const double mean = sum_x / n, sd = std::sqrt(sum_xx / n - mean * mean);
+  // 400 samples: the standard deviation's own relative spread is about 1/√(2n) = 3.5 %.
+  EXPECT_NEAR(sd, white, 0.15 * white) << "tilt noise about x: sd " << sd << " rad for " << white;
+  EXPECT_NEAR(mean, 0.0, 5 * white / std::sqrt(n)) << "tilt noise about x: mean " << mean << " rad";
+}
+
+// With latency_ticks = 3 the host gets, at each read, what was measured three reads before (the
+// first reading until there are three), at the time of the read; F/T stamps keep the time of
+// measurement.
+TEST(HumanoidSensors, LatencyDeliversTheReadingOfTicksAgo) {
+  auto pair = MakePlantPair("    latency_ticks: 3\n");
+  std::vector<SensorSnapshot> undelayed;
+  for (int k = 0; k <= 20; ++k) {
+    ASSERT_TRUE(pair->a->AdvanceTo(k * 1e-3).ok());
+    ASSERT_TRUE(pair->b->AdvanceTo(k * 1e-3).ok());
+    undelayed.push_back(pair->a->Sense());
+    const SensorSnapshot late = pair->b->Sense();
+    const SensorSnapshot& measured = undelayed[std::max(0, k - 3)];
+    EXPECT_EQ(late.t, undelayed.back().t) << "read " << k;
+    EXPECT_EQ(late.joints.q, measured.joints.q) << "read " << k;
+    EXPECT_EQ(late.imu.specific_force, measured.imu.specific_force) << "read " << k;
+    ASSERT_EQ(late.force_torque.size(), measured.force_torque.size());
+    EXPECT_EQ(late.force_torque[0].wrench.force, measured.force_torque[0].wrench.force) << "read " << k;
+    EXPECT_EQ(late.force_torque[0].stamp, measured.force_torque[0].stamp) << "read " << k;
+  }
+  EXPECT_NE(undelayed[20].joints.q, undelayed[17].joints.q) << "the joints moved: the test can tell readings apart";
+}
+
+}  // namespace
+}  // namespace counterpoise
