@@ -184,6 +184,14 @@ TEST(Allocation, WholeBodyTickAllocatesNothing) {
   CheckTick("whole_body");
 }
 
+// The DCM stabiliser through the same resolver, its references taken and the object augmented
+// mid-count.
+TEST(Allocation, DcmStabilizerTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"controller.type=dcm_stabilizer", "controller.dcm_stabilizer.start_time=0.02",
+                      "controller.dcm_stabilizer.reference_window=0.01"});
+}
+
 // Both of Mahru's payload hands, each with its own load, estimator state and point mass.
 TEST(Allocation, TwoHandsTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
