@@ -76,8 +76,11 @@ endif()
 # components, models and scripts relative to its own file in both (core/framework/install_layout.h).
 set(COUNTERPOISE_COMPONENT_DIR ${CMAKE_INSTALL_LIBDIR}/counterpoise/components)
 set(COUNTERPOISE_DATA_DIR ${CMAKE_INSTALL_DATADIR}/counterpoise)
+# The Python package's folder (Debian's for /usr), the build tree's python/ a link to it.
+set(COUNTERPOISE_PYTHON_DIR ${CMAKE_INSTALL_LIBDIR}/python3/dist-packages)
 file(RELATIVE_PATH COUNTERPOISE_COMPONENT_DIR_FROM_LIB /${CMAKE_INSTALL_LIBDIR} /${COUNTERPOISE_COMPONENT_DIR})
 file(RELATIVE_PATH COUNTERPOISE_DATA_DIR_FROM_LIB /${CMAKE_INSTALL_LIBDIR} /${COUNTERPOISE_DATA_DIR})
+file(RELATIVE_PATH COUNTERPOISE_PYTHON_DIR_FROM_LIB /${CMAKE_INSTALL_LIBDIR} /${COUNTERPOISE_PYTHON_DIR})
 file(RELATIVE_PATH COUNTERPOISE_LIB_FROM_BIN /${CMAKE_INSTALL_BINDIR} /${CMAKE_INSTALL_LIBDIR})
 file(RELATIVE_PATH COUNTERPOISE_LIB_FROM_COMPONENTS /${COUNTERPOISE_COMPONENT_DIR} /${CMAKE_INSTALL_LIBDIR})
 set(COUNTERPOISE_LIBRARY_OUTPUT_DIR ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR})
@@ -124,6 +127,13 @@ add_subdirectory(core)
 add_subdirectory(plants)
 add_subdirectory(estimators)
 add_subdirectory(controllers)
+# The replay page of `counterpoise view` (needs npm at build time; disabled, not failed, without it).
+add_subdirectory(viewer)
+option(COUNTERPOISE_BUILD_PYTHON "Build the Python package (python/)" ON)
+if(COUNTERPOISE_BUILD_PYTHON)
+  # Its CMake files apart: the build tree's python/ is the package's folder (python/CMakeLists.txt).
+  add_subdirectory(python python-build)
+endif()
 # The command line loads the built-ins at start-up: building it builds them.
 add_dependencies(counterpoise_cli counterpoise_plants counterpoise_estimators counterpoise_controllers)
 

@@ -21,7 +21,8 @@ target_link_libraries(counterpoise_core
   PRIVATE ${CMAKE_DL_LIBS} Threads::Threads)
 target_compile_definitions(counterpoise_core PRIVATE
   COUNTERPOISE_COMPONENT_DIR_FROM_LIB="${COUNTERPOISE_COMPONENT_DIR_FROM_LIB}"
-  COUNTERPOISE_DATA_DIR_FROM_LIB="${COUNTERPOISE_DATA_DIR_FROM_LIB}")
+  COUNTERPOISE_DATA_DIR_FROM_LIB="${COUNTERPOISE_DATA_DIR_FROM_LIB}"
+  COUNTERPOISE_PYTHON_HOST_FROM_LIB="${COUNTERPOISE_PYTHON_DIR_FROM_LIB}/counterpoise/_plugin_host.so")
 
 # The robot model: URDF and description files, kinematics, payload math, ZMP.
 counterpoise_add_layer(counterpoise_model model
@@ -47,6 +48,7 @@ target_link_libraries(counterpoise_sensing PUBLIC counterpoise_model PRIVATE spd
 counterpoise_add_layer(counterpoise_experiment experiment
   experiment/estimator_log.cpp
   experiment/experiment.cpp
+  experiment/log_estimation.cpp
   experiment/metrics.cpp
   experiment/result_folder.cpp
   experiment/runner.cpp
@@ -75,7 +77,8 @@ add_executable(counterpoise_cli
   cli/estimator_commands.cpp
   cli/model_commands.cpp
   cli/plot_commands.cpp
-  cli/sweep_commands.cpp)
+  cli/sweep_commands.cpp
+  cli/view_commands.cpp)
 add_executable(counterpoise::cli ALIAS counterpoise_cli)
 set_target_properties(counterpoise_cli PROPERTIES OUTPUT_NAME counterpoise EXPORT_NAME cli
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_BINDIR}

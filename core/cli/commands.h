@@ -35,6 +35,8 @@ inline constexpr double kDefaultPlotDpi = 100.0;
 /// the paths written. Throws InputError for a folder that cannot be plotted, RunError when the
 /// script cannot run or fails.
 int PlotSweep(const std::filesystem::path& dir, double dpi);
+/// view.
+void AddViewCommands(CLI::App& app, std::vector<Command>* commands);
 /// sweep (and sweep-run, the process of one run of a sweep).
 void AddSweepCommands(CLI::App& app, std::vector<Command>* commands);
 

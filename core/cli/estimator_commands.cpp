@@ -16,6 +16,7 @@
 #include "core/cli/commands.h"
 #include "core/experiment/estimator_log.h"
 #include "core/experiment/experiment.h"
+#include "core/experiment/log_estimation.h"
 #include "core/framework/install_layout.h"
 #include "core/framework/registry.h"
 #include "core/experiment/runner.h"
@@ -23,105 +24,6 @@
 namespace counterpoise::cli {
 namespace {
 
-bool HasKey(const ComponentEntry<PayloadEstimator>& entry, const std::string& key) {
-  for (const auto& k : entry.list_keys()) {
-    if (k.key == key) return true;
-  }
-  return false;
-}
-
-struct EstimatorChoice {
-  const ComponentEntry<PayloadEstimator>* entry = nullptr;
-  std::any config;
-};
-
-// Reads the config of estimator `type` from `--set` overrides "TYPE.key.path=value" (the keys of
-// an experiment's estimator section), plus `extra` keys applied first where the estimator has them.
-EstimatorChoice ReadEstimatorConfig(const std::string& type, const std::vector<std::string>& overrides,
-                                    const std::map<std::string, std::string>& extra) {
-  const auto& registry = GetRegistry<PayloadEstimator>();
-  const auto& entry = registry.Get(type);
-  YAML::Node root(YAML::NodeType::Map);
-  root["estimator"]["type"] = type;
-  ConfigSource source("<command line>");
-  for (const auto& [key, value] : extra) {
-    if (HasKey(entry, key)) ApplyOverride(root, "estimator." + type + "." + key, value);
-  }
-  for (const auto& text : overrides) {
-    const auto [key, value] = ParseOverride(text);
-    const std::string head = key.substr(0, key.find('.'));
-    if (head != type) {
-      if (registry.Find(head) == nullptr) {
-        throw InputError("--set " + text + ": expected a key of an estimator section, e.g. " + type +
-                         ".KEY, found '" + head + "', which is no estimator (estimators: " +
-                         [&] {
-                           std::string names;
-                           for (const auto& n : registry.Names()) names += (names.empty() ? "" : ", ") + n;
-                           return names;
-                         }() + ")");
-      }
-      // Another estimator's key: validated below like an experiment's unused subsections.
-    }
-    ApplyOverride(root, "estimator." + key, value);
-    source.AddOverride("estimator." + key, text);
-  }
-  for (const auto& item : root["estimator"]) {
-    const std::string name = item.first.Scalar();
-    if (name == "type") continue;
-    registry.Get(name).read_config(source, item.second, "estimator." + name);
-  }
-  return {&entry, entry.read_config(source, Lookup(root["estimator"], type), "estimator." + type)};
-}
-
-// The tool.source an estimator's config resolved to; empty for an estimator without the shared
-// tool section (core/model/payload_math.h, ToolConfig).
-std::string ToolSource(const EstimatorChoice& choice) {
-  if (!HasKey(*choice.entry, "tool.source")) return "";
-  const YAML::Node source = Lookup(Lookup(choice.entry->write_config(choice.config), "tool"), "source");
-  return source.IsDefined() && source.IsScalar() ? source.Scalar() : "";
-}
-
-// The plant a recorded log came from, as far as the log says: its wrist sensor (the header's, or
-// the file's name as a run writes it) and the known tool beyond it, for tool.source: model.
-PlantInfo PlantOfLog(const WristLogHeader& header, const std::string& log_path) {
-  PlantInfo plant;
-  plant.wrist_sensors.push_back(header.sensor.empty() ? std::filesystem::path(log_path).stem().string()
-                                                      : header.sensor);
-  if (header.tool) {
-    plant.wrist_tool_mass.push_back(header.tool->mass);
-    plant.wrist_tool_com.push_back(header.tool->com);
-    plant.wrist_tool_inertia.push_back(header.tool->inertia);
-  }
-  return plant;
-}
-
-// tool.source: model takes the tool from the plant, which offline is the log: a log that does not
-// record it would leave hand and basket in the estimate, silently.
-[[noreturn]] void RefuseUnknownTool(const std::string& type, const std::vector<std::string>& overrides,
-                                    const std::string& log_path, const WristLog& log) {
-  const std::string key = type + ".tool.source";
-  std::string where = "the default";
-  for (const auto& text : overrides) {
-    if (ParseOverride(text).first == key) where = "--set " + text;
-  }
-  throw InputError(log_path + ": estimator." + key + " is 'model' (" + where +
-                   "), which takes the known tool beyond the sensor from the log, and this log records none "
-                   "(no '# tool_mass:', '# tool_com:', '# tool_inertia:' lines before its column names on line " +
-                   std::to_string(log.header.column_row) + "); expected --set " + key +
-                   "=none for a log of the held object alone, --set " + key + "=config with " + type +
-                   ".tool.mass, " + type + ".tool.com and " + type + ".tool.inertia_diagonal for a known tool, or --set " +
-                   key + "=none with --set " + type + ".tool.tare_duration=SECONDS to tare the tool out while "
-                   "the hand holds nothing");
-}
-
-std::unique_ptr<PayloadEstimator> BuildEstimator(const std::string& type, const std::vector<std::string>& overrides,
-                                                 const std::map<std::string, std::string>& extra,
-                                                 const PlantInfo* plant) {
-  const EstimatorChoice choice = ReadEstimatorConfig(type, overrides, extra);
-  BuildContext context;
-  context.plant = plant;
-  return CreateComponent(*choice.entry, choice.config, context);
-}
 
 // Where `estimate` writes: refused before any work if it would replace a file unasked, overwrite
 // its own input, or land in a folder that is not there.
@@ -459,26 +361,17 @@ void AddEstimatorCommands(CLI::App& app, std::vector<Command>* commands) {
   estimate->add_option("--out", e->out, "OUT.csv: t, mass, com_x, com_y, com_z, valid")->required();
   estimate->add_flag("--force", e->force, "replace an existing OUT.csv");
   commands->push_back({estimate, [e] {
-    const EstimatorChoice choice = ReadEstimatorConfig(e->estimator, e->overrides, {});
+    ReadEstimatorConfig(e->estimator, e->overrides, {});  // a bad key is refused before the output is checked
     CheckEstimateOutput(e->out, e->log, e->force);
-    const PlantInfo plant = PlantOfLog(ReadWristLogHeader(e->log), e->log);
-    BuildContext context;
-    context.plant = &plant;
-    const auto estimator = CreateComponent(*choice.entry, choice.config, context);
-    if (estimator->needs().ground_truth) {
-      throw InputError("--estimator " + e->estimator + ": it reads ground truth, which a recorded log does not have");
-    }
-    const WristLog log = ReadWristLog(e->log, estimator->needs().motion);
-    if (ToolSource(choice) == "model") {
-      if (!log.header.tool) RefuseUnknownTool(e->estimator, e->overrides, e->log, log);
-      const RigidBodyInertia& tool = *log.header.tool;
-      std::cerr << "counterpoise: the tool beyond " << plant.wrist_sensors.front() << " as the log records it: "
+    const LogEstimation result = EstimateWristLog(e->estimator, e->overrides, e->log);
+    if (result.tool_taken_out) {
+      const RigidBodyInertia& tool = *result.log.header.tool;
+      std::cerr << "counterpoise: the tool beyond " << result.sensor << " as the log records it: "
                 << tool.mass << " kg at (" << tool.com.x() << ", " << tool.com.y() << ", " << tool.com.z()
                 << ") m, taken out\n";
     }
-    const ReplayResult replay = ReplayWristLog(*estimator, log.samples, nullptr);
-    WriteEstimates(e->out, replay.estimates);
-    std::cerr << "counterpoise: " << log.samples.size() << " samples estimated, " << log.dropouts
+    WriteEstimates(e->out, result.replay.estimates);
+    std::cerr << "counterpoise: " << result.log.samples.size() << " samples estimated, " << result.log.dropouts
               << " rows with dropouts (nan) skipped; " << e->out << "\n";
     return 0;
   }});

@@ -31,6 +31,7 @@ int Main(int argc, char** argv) {
   AddModelCommands(app, &commands);
   AddPlotCommands(app, &commands);
   AddSweepCommands(app, &commands);
+  AddViewCommands(app, &commands);
 
   try {
     app.parse(argc, argv);

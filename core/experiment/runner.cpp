@@ -197,7 +197,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     for (const auto& joint : info.joint_names) columns.push_back("q_" + joint);
     for (const char* name : {"est_mass", "est_com_x", "est_com_y", "est_com_z", "est_valid", "wrist_nonfinite",
                              "wrist_stale", "wrist_saturated", "sensor_repairs", "estimate_fallback", "base_x",
-                             "base_y", "base_z"}) {
+                             "base_y", "base_z", "base_qw", "base_qx", "base_qy", "base_qz"}) {
       columns.push_back(name);
     }
     for (const auto& name : c.plant->TraceColumns()) columns.push_back(name);
@@ -311,6 +311,9 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
         }
         row.push_back(gates.front().fallback ? 1.0 : 0.0);
         for (int i = 0; i < 3; ++i) row.push_back(sensors.base.position[i]);
+        // The base's orientation too, so that a replay can pose the whole robot (counterpoise view).
+        const Eigen::Quaterniond base_rotation(sensors.base.rotation);
+        for (const double c : {base_rotation.w(), base_rotation.x(), base_rotation.y(), base_rotation.z()}) row.push_back(c);
         sim->AppendTrace(&row);
         c.estimator->AppendTrace(*estimator_states.front(), &row);
         c.controller->AppendTrace(*controller_state, &row);

@@ -55,6 +55,7 @@ std::vector<std::string>& BuiltinLoaded() {
   return loaded;
 }
 bool g_builtins_started = false;
+ScriptPluginLoader g_script_loader = nullptr;
 
 [[noreturn]] void Refuse(const std::string& path, const std::string& reason) {
   throw InputError("plugin " + path + " refused: " + reason);
@@ -92,6 +93,26 @@ std::string WhyNot(const std::string& path, int error, const char* missing) {
 
 namespace {
 
+// A `.py` plugin: the Python package's loader, started through its host library the first time.
+void LoadScriptPlugin(const std::string& path_text) {
+  if (g_script_loader == nullptr) {
+    const std::filesystem::path host = FrameworkLibraryDir() / COUNTERPOISE_PYTHON_HOST_FROM_LIB;
+    // RTLD_GLOBAL: the interpreter's symbols must be visible to the extension modules it imports.
+    void* handle = dlopen(host.c_str(), RTLD_NOW | RTLD_GLOBAL);
+    if (handle == nullptr) {
+      const char* error = dlerror();
+      Refuse(path_text, std::string("a Python plugin needs the counterpoise Python package, whose host ") +
+                            host.string() + " does not load: " + (error ? error : "unknown error"));
+    }
+    using StartFunction = void (*)();
+    auto start = reinterpret_cast<StartFunction>(dlsym(handle, "counterpoise_python_host_start"));
+    if (start == nullptr) Refuse(path_text, host.string() + " has no symbol counterpoise_python_host_start");
+    start();  // imports the package, which sets the loader (or throws InputError)
+    if (g_script_loader == nullptr) Refuse(path_text, "the counterpoise Python package set no plugin loader");
+  }
+  g_script_loader(path_text);
+}
+
 bool Contains(const std::vector<std::string>& list, const std::string& item) {
   return std::find(list.begin(), list.end(), item) != list.end();
 }
@@ -113,6 +134,11 @@ void LoadComponentLibrary(const std::string& path_text, bool builtin) {
   const std::string canonical = std::filesystem::canonical(path, ec).string();
   if (Contains(Loaded(), canonical) || Contains(BuiltinLoaded(), canonical)) return;
   auto& loaded = builtin ? BuiltinLoaded() : Loaded();
+  if (!builtin && path.extension() == ".py") {
+    LoadScriptPlugin(path_text);
+    loaded.push_back(canonical);
+    return;
+  }
   // A library already in the process (a test links a component library to reach its internals)
   // registered its components as built-in when it was loaded; opening it again would run nothing.
   if (void* present = builtin ? dlopen(canonical.c_str(), RTLD_NOW | RTLD_NOLOAD) : nullptr) {
@@ -239,6 +265,11 @@ void LoadPluginsFromEnvironment() {
     std::sort(files.begin(), files.end());
     for (const auto& file : files) LoadPlugin(file);
   }
+}
+
+void SetScriptPluginLoader(ScriptPluginLoader loader) {
+  std::lock_guard<std::recursive_mutex> lock(g_mutex);
+  g_script_loader = loader;
 }
 
 std::vector<std::string> LoadedPlugins() {

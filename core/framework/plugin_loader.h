@@ -9,7 +9,7 @@ namespace counterpoise {
 /// Environment variable: a ':'-separated list of folders whose *.so files are loaded as plugins.
 inline constexpr const char* kPluginPathVariable = "COUNTERPOISE_PLUGIN_PATH";
 
-/// Loads one plugin. Its components are registered only if every check passes: the file exists
+/// Loads one plugin (a shared library, or a `.py` file: SetScriptPluginLoader). Its components are registered only if every check passes: the file exists
 /// ("no such file", or a symbolic link to nothing), is a regular file that can be read (else what
 /// it is, or "cannot be read: REASON" with the system's reason), loads, it exports the API-version
 /// symbol, the version matches this build, and none of its component names is taken. Otherwise throws InputError naming the file and the reason, and the
@@ -27,6 +27,15 @@ void LoadBuiltinComponents();
 /// naming the variable and the entry when an entry does not exist, is not a directory, or cannot be
 /// read (with the system's reason).
 void LoadPluginsFromEnvironment();
+
+/// Loads a plugin written in Python (a `.py` file, docs/python.md): runs it, registering what it
+/// registers, or throws InputError naming the file and the reason.
+using ScriptPluginLoader = void (*)(const std::string& path);
+
+/// Set by the Python package when it is imported. LoadPlugin of a `.py` file without it first
+/// loads the package's host library (an embedded interpreter that imports the package), found
+/// relative to the framework library like the built-in components.
+void SetScriptPluginLoader(ScriptPluginLoader loader);
 
 /// Plugin files loaded so far, in order (the built-in components are not listed).
 std::vector<std::string> LoadedPlugins();
