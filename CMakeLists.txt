@@ -127,13 +127,6 @@ add_subdirectory(core)
 add_subdirectory(plants)
 add_subdirectory(estimators)
 add_subdirectory(controllers)
-# The replay page of `counterpoise view` (needs npm at build time; disabled, not failed, without it).
-add_subdirectory(viewer)
-option(COUNTERPOISE_BUILD_PYTHON "Build the Python package (python/)" ON)
-if(COUNTERPOISE_BUILD_PYTHON)
-  # Its CMake files apart: the build tree's python/ is the package's folder (python/CMakeLists.txt).
-  add_subdirectory(python python-build)
-endif()
 # The command line loads the built-ins at start-up: building it builds them.
 add_dependencies(counterpoise_cli counterpoise_plants counterpoise_estimators counterpoise_controllers)
 
@@ -143,5 +136,19 @@ if(COUNTERPOISE_BUILD_TESTS)
 endif()
 if(COUNTERPOISE_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+# After enable_testing(): both add their tests.
+# The replay page of `counterpoise view` (needs npm at build time; disabled, not failed, without it).
+add_subdirectory(viewer)
+# Not under the sanitizers: Debian's python3 cannot load an instrumented extension module.
+if(COUNTERPOISE_SANITIZE OR COUNTERPOISE_FUZZ)
+  set(python_default OFF)
+else()
+  set(python_default ON)
+endif()
+option(COUNTERPOISE_BUILD_PYTHON "Build the Python package (python/)" ${python_default})
+if(COUNTERPOISE_BUILD_PYTHON)
+  # Its CMake files apart: the build tree's python/ is the package's folder (python/CMakeLists.txt).
+  add_subdirectory(python python-build)
 endif()
 include(cmake/install.cmake)

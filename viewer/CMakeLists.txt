@@ -25,3 +25,17 @@ add_custom_target(counterpoise_viewer ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/re
 install(FILES page.html DESTINATION ${COUNTERPOISE_DATA_DIR}/viewer)
 install(FILES ${viewer_dir}/replay.js DESTINATION ${COUNTERPOISE_DATA_DIR}/viewer OPTIONAL)
 install(FILES ${viewer_dir}/unavailable.txt DESTINATION ${COUNTERPOISE_DATA_DIR}/viewer OPTIONAL)
+
+if(COUNTERPOISE_BUILD_TESTS AND NOT COUNTERPOISE_SANITIZE)
+  # A real browser, headless, with the network off (tests/test_view.py); Debian's interpreter for
+  # its PIL and pytest.
+  find_program(COUNTERPOISE_CHROMIUM chromium)
+  if(COUNTERPOISE_CHROMIUM AND EXISTS /usr/bin/python3)
+    add_test(NAME viewer_replay
+      COMMAND /usr/bin/python3 -s -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+    set_tests_properties(viewer_replay PROPERTIES
+      ENVIRONMENT "COUNTERPOISE_BIN=$<TARGET_FILE:counterpoise_cli>" TIMEOUT 600)
+  else()
+    message(WARNING "The replay's browser test is not added: it needs chromium (scripts/install-deps)")
+  endif()
+endif()

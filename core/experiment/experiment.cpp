@@ -22,7 +22,7 @@ struct TopLevel {
     a("seed", seed, Doc("seed of the run's random streams"));
     a("duration", duration, Doc("simulated time [s]").Greater(0));
     a("control_rate", control_rate, Doc("control ticks per second [Hz]").Greater(0).Max(100000));
-    a("plugins", plugins, Doc("shared libraries to load before the sections are read").Path());
+    a("plugins", plugins, Doc("shared libraries (.so) and Python files (.py) to load before the sections are read").Path());
     a("log", log, Doc("what the run writes"));
     a("estimate_gate", estimate_gate, Doc("what the host hands the controller when a hand's estimator gives no valid estimate"));
   }

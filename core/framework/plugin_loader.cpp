@@ -259,7 +259,7 @@ void LoadPluginsFromEnvironment() {
     std::error_code ec;
     std::vector<std::string> files;
     for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-      if (it->path().extension() == ".so") files.push_back(it->path().string());
+      if (it->path().extension() == ".so" || it->path().extension() == ".py") files.push_back(it->path().string());
     }
     if (ec) throw InputError(where + "cannot be read: " + ec.message());
     std::sort(files.begin(), files.end());

@@ -6,7 +6,7 @@
 
 namespace counterpoise {
 
-/// Environment variable: a ':'-separated list of folders whose *.so files are loaded as plugins.
+/// Environment variable: a ':'-separated list of folders whose *.so (and *.py) files are loaded as plugins.
 inline constexpr const char* kPluginPathVariable = "COUNTERPOISE_PLUGIN_PATH";
 
 /// Loads one plugin (a shared library, or a `.py` file: SetScriptPluginLoader). Its components are registered only if every check passes: the file exists
@@ -23,7 +23,7 @@ void LoadPlugin(const std::string& path);
 /// again. A failure is a bug of the installation, listed by detail::BuiltinRegistrationErrors().
 void LoadBuiltinComponents();
 
-/// Loads every *.so in the folders of COUNTERPOISE_PLUGIN_PATH, in name order. Throws InputError
+/// Loads every *.so and *.py in the folders of COUNTERPOISE_PLUGIN_PATH, in name order. Throws InputError
 /// naming the variable and the entry when an entry does not exist, is not a directory, or cannot be
 /// read (with the system's reason).
 void LoadPluginsFromEnvironment();

@@ -155,7 +155,7 @@ def test_estimate_replays_a_wrist_log_through_built_in_and_python_estimators(tmp
     assert len(built_in) == len(ours) == len(run.wrist())
     answer = cli("estimate", "--estimator", "static_wrench", "--log", log, "--out", tmp_path / "out.csv")
     assert answer.returncode == 0, answer.stderr
-    from_cli = pd.read_csv(tmp_path / "out.csv")
+    from_cli = pd.read_csv(tmp_path / "out.csv", float_precision="round_trip")
     np.testing.assert_array_equal(from_cli["mass"].to_numpy(), built_in["mass"].to_numpy())
     with pytest.raises(counterpoise.InputError, match="windoww"):
         counterpoise.estimate("static_wrench", log, set={"static_wrench.windoww": 3})
