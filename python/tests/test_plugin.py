@@ -76,3 +76,9 @@ def test_a_sweep_over_a_python_estimator_gives_the_same_summary_with_two_jobs_as
     assert summaries[0] == summaries[1]
     summary = pd.read_csv(tmp_path / "jobs1" / "summary.csv")
     assert list(summary["status"]) == ["complete", "complete"]
+    # The sweep's runs in one replay page, each of them there to open.
+    answer = cli("view", "--sweep", tmp_path / "jobs2", "--out", tmp_path / "sweep.html")
+    assert answer.returncode == 0, answer.stderr
+    page = (tmp_path / "sweep.html").read_text()
+    for run_id in summary["run_id"]:
+        assert f'"run_id":"{run_id}"' in page
