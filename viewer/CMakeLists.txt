@@ -38,4 +38,8 @@ if(COUNTERPOISE_BUILD_TESTS AND NOT COUNTERPOISE_SANITIZE)
   else()
     message(WARNING "The replay's browser test is not added: it needs chromium (scripts/install-deps)")
   endif()
+  # The build goes on without the registry (tests/without_registry.cmake).
+  add_test(NAME viewer_build_without_registry
+    COMMAND ${CMAKE_COMMAND} -DNPM=${COUNTERPOISE_NPM} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+            -DWORK=${CMAKE_CURRENT_BINARY_DIR}/without-registry -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/without_registry.cmake)
 endif()

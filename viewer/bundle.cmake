@@ -11,10 +11,23 @@ function(give_up reason)
   message(WARNING "counterpoise view is disabled: ${reason}")
 endfunction()
 
+# A registry out of reach fails within minutes, not npm's default quarter of an hour (the
+# environment's own npm_config_* settings win).
+foreach(setting fetch_retries=1 fetch_timeout=60000)
+  string(REPLACE "=" ";" setting ${setting})
+  list(GET setting 0 key)
+  list(GET setting 1 value)
+  if(NOT DEFINED ENV{npm_config_${key}})
+    set(ENV{npm_config_${key}} ${value})
+  endif()
+endforeach()
 execute_process(COMMAND ${NPM} install --no-audit --no-fund --no-save --loglevel=error
   WORKING_DIRECTORY ${WORK} RESULT_VARIABLE failed OUTPUT_VARIABLE output ERROR_VARIABLE output TIMEOUT 600)
 if(failed)
-  string(STRIP "${output}" output)
+  # npm's first lines say what failed (the code and the request); the rest is its stack.
+  string(REPLACE "\n" ";" lines "${output}")
+  list(SUBLIST lines 0 4 lines)
+  list(JOIN lines "; " output)
   give_up("npm could not fetch three and esbuild from the npm registry at build time (${failed}): ${output}")
   return()
 endif()

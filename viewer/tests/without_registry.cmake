@@ -1,0 +1,21 @@
+# The build without the npm registry: bundle.cmake must succeed, leave no replay.js (not even an
+# earlier one) and say why in unavailable.txt. Run by ctest (viewer_build_without_registry).
+file(REMOVE_RECURSE ${WORK})
+file(MAKE_DIRECTORY ${WORK}/out)
+file(WRITE ${WORK}/out/replay.js "an earlier build's page")
+set(ENV{npm_config_registry} "http://127.0.0.1:9/")
+set(ENV{npm_config_cache} "${WORK}/cache")
+set(ENV{npm_config_fetch_retries} 0)
+execute_process(COMMAND ${CMAKE_COMMAND} -DNPM=${NPM} -DSOURCE=${SOURCE} -DWORK=${WORK}/npm -DOUT=${WORK}/out
+  -P ${SOURCE}/bundle.cmake RESULT_VARIABLE failed OUTPUT_QUIET ERROR_QUIET)
+if(failed)
+  message(FATAL_ERROR "bundle.cmake failed the build without the registry: ${failed}")
+endif()
+if(EXISTS ${WORK}/out/replay.js)
+  message(FATAL_ERROR "replay.js survived a bundle that could not be made")
+endif()
+file(READ ${WORK}/out/unavailable.txt reason)
+if(NOT reason MATCHES "^npm could not fetch three and esbuild from the npm registry at build time .*ECONNREFUSED")
+  message(FATAL_ERROR "unavailable.txt does not say why: '${reason}'")
+endif()
+message(STATUS "without the registry: ${reason}")
