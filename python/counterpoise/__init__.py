@@ -173,20 +173,21 @@ class Run:
         return self._trace
 
     def wrist(self, name=None):
-        """A wrist sensor's samples (``<sensor>.csv``) as a DataFrame; the first hand's by default."""
+        """A wrist sensor's samples (``<sensor>.csv``, docs/logs.md) as a DataFrame.
+
+        ``name`` is the sensor (``"wrist_right"``); it may be left out when the run has one wrist log.
+        """
         import pandas as pd
-        sensors = self.manifest.get("wrist_sensors") or []
+        logs = sorted(os.path.splitext(f)[0] for f in os.listdir(self.folder)
+                      if f.endswith(".csv") and f != "trace.csv")
         if name is None:
-            logs = sorted(f for f in os.listdir(self.folder) if f.startswith("wrist") and f.endswith(".csv"))
-            if not logs:
-                raise InputError(f"{self.folder}: this run wrote no wrist log (log.wrist_samples: false?)")
-            name = os.path.splitext(logs[0])[0] if not sensors else sensors[0]
-        path = os.path.join(self.folder, f"{name}.csv")
-        if not os.path.isfile(path):
-            present = sorted(os.path.splitext(f)[0] for f in os.listdir(self.folder)
-                             if f.endswith(".csv") and f != "trace.csv")
-            raise InputError(f"{self.folder}: no wrist log '{name}.csv'; expected one of {present}")
-        return pd.read_csv(path, comment="#")
+            if len(logs) != 1:
+                raise InputError(f"{self.folder}: expected a sensor name, as this run has "
+                                 f"{'no wrist log' if not logs else 'the wrist logs ' + ', '.join(logs)}")
+            name = logs[0]
+        if name not in logs:
+            raise InputError(f"{self.folder}: no wrist log {name}.csv; expected one of {', '.join(logs) or 'none'}")
+        return pd.read_csv(os.path.join(self.folder, f"{name}.csv"), comment="#")
 
     def __repr__(self):
         return f"Run({self.folder!r}, outcome={self.manifest.get('outcome')!r})"

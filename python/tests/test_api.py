@@ -50,6 +50,9 @@ def test_a_python_estimator_inside_run_shows_as_est_mass_and_load_gives_the_same
     assert again.metrics == run.metrics
     wrist = again.wrist()
     assert {"t", "fx", "fy", "fz"} <= set(wrist.columns)
+    assert len(again.wrist("wrist_right")) == len(wrist)
+    with pytest.raises(counterpoise.InputError, match="no wrist log wrist_left.csv; expected one of wrist_right"):
+        again.wrist("wrist_left")
 
 
 def test_set_overrides_keys_as_the_command_line_does(tmp_path):
@@ -126,9 +129,8 @@ def test_register_refuses_a_taken_name_and_a_default_of_no_config_type():
 
 
 def test_model_gives_mass_com_and_jacobian_with_joint_names():
-    mass, com, jacobian = counterpoise.model("mahru")
-    m = counterpoise.model("mahru", q={"r_elbow_pitch": -0.5} if "r_elbow_pitch" in counterpoise.model("mahru").joints
-                           else {})
+    m = counterpoise.model("mahru")
+    mass, com, jacobian = m
     assert mass == pytest.approx(sum(m.link_masses.values()), rel=1e-12)
     assert com.shape == (3,) and jacobian.shape == (3, len(m.joints))
     with pytest.raises(counterpoise.InputError, match="no joint 'elbow_of_nobody'"):
