@@ -13,19 +13,10 @@ import time
 import numpy as np
 
 from . import _counterpoise
-from ._counterpoise import InputError, PayloadEstimate, WristSample
+from ._counterpoise import InputError, PayloadEstimate, RunError, WristSample
 
 __all__ = ["run", "load", "validate", "plugins", "model", "estimate", "register_estimator",
            "load_plugin", "Run", "Model", "PayloadEstimate", "WristSample", "InputError", "RunError"]
-
-
-class RunError(_counterpoise.RunError):
-    """A run that failed (an exception, a solver or numerical failure): ``.outcome``, ``.folder``."""
-
-    def __init__(self, message, outcome=None, folder=None):
-        super().__init__(message)
-        self.outcome = outcome
-        self.folder = folder
 
 
 def _override_text(key, value):
@@ -56,16 +47,21 @@ def run(experiment, set=None, out=None):
     """Runs an experiment (a path, or a dict in the same schema) and returns its ``Run``.
 
     ``set`` maps key paths to values as ``--set`` does; ``out`` is the result folder (default
-    ``results/<name>-<time>``). A run that fails raises ``RunError``; a fall is a result.
+    ``results/<name>-<time>``). A run that fails raises ``RunError`` with ``.outcome`` and
+    ``.folder``; a fall is a result.
     """
     file, text, overrides = _source(experiment, set)
     out = os.fspath(out) if out is not None else _default_out(file)
     command = "python: counterpoise.run(" + repr(file) + (f", set={set!r}" if set else "") + ")"
     result = _counterpoise.run(file, text, overrides, out, command)
     if result["exit_code"] != 0:
-        message = result["message"] if result["status"] == "failed" else f"{result['outcome']}: {result['message']}"
-        raise RunError(f"run failed: {message}", outcome=result["outcome"] if result["status"] == "complete" else "failed",
-                       folder=result["folder"])
+        failed = result["status"] == "failed"
+        error = RunError("run failed: " + (result["message"] if failed else f"{result['outcome']}: {result['message']}"))
+        # RunError (a RuntimeError) carries the outcome: "failed" for a run that threw, else the
+        # solver's or the plant's ("integrator_failed", "numerical_failure").
+        error.outcome = "failed" if failed else result["outcome"]
+        error.folder = result["folder"]
+        raise error
     return load(result["folder"])
 
 

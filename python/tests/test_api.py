@@ -119,6 +119,10 @@ def test_an_exception_in_update_fails_the_run_naming_file_and_line(tmp_path):
     assert (tmp_path / "run" / "config.resolved.yaml").is_file()
     with pytest.raises(counterpoise.InputError, match="expected a complete run, found status 'failed'"):
         counterpoise.load(tmp_path / "run")
+    # Replaying a log through it fails the same way.
+    log = counterpoise.run(tiny_experiment("none", duration=0.05), out=tmp_path / "log").folder + "/wrist_right.csv"
+    with pytest.raises(counterpoise.RunError, match=f"{__file__}:{line}: KeyError"):
+        counterpoise.estimate("test_raising", log)
 
 
 def test_register_refuses_a_taken_name_and_a_default_of_no_config_type():
