@@ -27,6 +27,7 @@ target_compile_definitions(counterpoise_core PRIVATE
 # The robot model: URDF and description files, kinematics, payload math, ZMP.
 counterpoise_add_layer(counterpoise_model model
   model/kinematics.cpp
+  model/link_shapes.cpp
   model/model_description.cpp
   model/payload_math.cpp
   model/robot_description.cpp

@@ -34,7 +34,7 @@ if(COUNTERPOISE_BUILD_TESTS AND NOT COUNTERPOISE_SANITIZE)
     add_test(NAME viewer_replay
       COMMAND /usr/bin/python3 -s -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
     set_tests_properties(viewer_replay PROPERTIES
-      ENVIRONMENT "COUNTERPOISE_BIN=$<TARGET_FILE:counterpoise_cli>" TIMEOUT 600)
+      ENVIRONMENT "COUNTERPOISE_BIN=$<TARGET_FILE:counterpoise_cli>;COUNTERPOISE_SOURCE_DIR=${PROJECT_SOURCE_DIR}" TIMEOUT 600)
   else()
     message(WARNING "The replay's browser test is not added: it needs chromium (scripts/install-deps)")
   endif()

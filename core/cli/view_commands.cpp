@@ -1,6 +1,6 @@
 // `counterpoise view RUN [--out FILE.html]` and `view --sweep DIR`: a replay of a run in one
-// self-contained HTML page. The robot is drawn as the boxes of its links' inertias (neither
-// built-in model has visual primitives), posed frame by frame from the trace's base pose and joint
+// self-contained HTML page. The robot is drawn from its URDF's primitives, and each link without
+// one as the box of its inertia (neither built-in model has primitives), posed frame by frame from the trace's base pose and joint
 // angles through the robot model; the page (viewer/) is three.js bundled at build time, and the
 // data is embedded in it, so nothing is fetched when it is opened.
 #include <algorithm>
@@ -19,6 +19,7 @@
 #include "core/framework/errors.h"
 #include "core/framework/install_layout.h"
 #include "core/model/kinematics.h"
+#include "core/model/link_shapes.h"
 #include "core/model/model_description.h"
 
 namespace counterpoise::cli {
@@ -111,25 +112,38 @@ std::vector<Eigen::Vector2d> Hull(std::vector<Eigen::Vector2d> p) {
   return h;
 }
 
-// The box with a link's mass and principal moments (a uniform box of sides a, b, c has
-// I_x = m(b² + c²)/12, ...), at its CoM along its principal axes.
-struct LinkBox {
+// What the page draws of one link: a primitive of its URDF (visual, else collision), or the box
+// with the link's mass and principal moments (a uniform box of sides a, b, c has I_x =
+// m(b² + c²)/12, ...) at its CoM along its principal axes.
+struct Drawable {
   int link = -1;
+  std::string kind;  // "box", "cylinder" (along its z), "sphere"
+  std::string from;  // "visual or collision" or "inertia"
   Eigen::Vector3d size;
-  Pose in_link;  // box frame in the link frame
+  Pose in_link;  // its frame in the link frame
 };
 
-std::vector<LinkBox> InertiaBoxes(const RobotDescription& robot) {
-  std::vector<LinkBox> boxes;
+std::vector<Drawable> Drawables(const RobotDescription& robot) {
+  const auto shapes = ReadLinkShapes(robot.source);
+  std::vector<Drawable> drawn;
   for (std::size_t i = 0; i < robot.links.size(); ++i) {
+    bool primitive = false;
+    if (const auto it = shapes.find(robot.links[i].name); it != shapes.end()) {
+      for (const LinkShape& shape : it->second) {
+        // Meshes are not drawn: a link of meshes only is drawn as its inertia.
+        if (shape.kind == LinkShape::Kind::kMesh) continue;
+        const char* kind = shape.kind == LinkShape::Kind::kBox ? "box" : shape.kind == LinkShape::Kind::kCylinder ? "cylinder" : "sphere";
+        drawn.push_back({static_cast<int>(i), kind, "visual or collision", shape.size, shape.origin});
+        primitive = true;
+      }
+    }
     const auto& inertial = robot.links[i].inertial;
-    if (!inertial || inertial->mass <= 0.0) continue;
+    if (primitive || !inertial || inertial->mass <= 0.0) continue;
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(inertial->inertia);
     Eigen::Matrix3d axes = eigen.eigenvectors();
     if (axes.determinant() < 0) axes.col(2) *= -1.0;
     const Eigen::Vector3d I = eigen.eigenvalues();
-    LinkBox box;
-    box.link = static_cast<int>(i);
+    Drawable box{static_cast<int>(i), "box", "inertia", {}, {}};
     for (int k = 0; k < 3; ++k) {
       const double squared = 6.0 * (I[(k + 1) % 3] + I[(k + 2) % 3] - I[k]) / inertial->mass;
       // A side a thin rod's inertia cannot give (rounding) still shows: 1 cm.
@@ -137,9 +151,9 @@ std::vector<LinkBox> InertiaBoxes(const RobotDescription& robot) {
     }
     box.in_link.rotation = axes;
     box.in_link.translation = inertial->com;
-    boxes.push_back(box);
+    drawn.push_back(box);
   }
-  return boxes;
+  return drawn;
 }
 
 // The replay data of one run (the page's JSON).
@@ -185,15 +199,16 @@ json RunReplay(const fs::path& run) {
                      " (a run of an older Counterpoise, which did not log them: run it again)");
   }
 
-  const std::vector<LinkBox> boxes = InertiaBoxes(robot);
+  const std::vector<Drawable> boxes = Drawables(robot);
   std::vector<int> feet;
   for (const auto& foot : model.description.feet) feet.push_back(robot.FindLink(foot.link));
   const HandDescription* hand = model.description.payload_hands.empty() ? nullptr : &model.description.payload_hands.front();
   const int hand_link = hand ? robot.FindLink(hand->link) : -1;
 
   json links = json::array();
-  for (const LinkBox& box : boxes) {
-    links.push_back({{"name", robot.links[box.link].name}, {"size", {Round(box.size.x()), Round(box.size.y()), Round(box.size.z())}}});
+  for (const Drawable& box : boxes) {
+    links.push_back({{"name", robot.links[box.link].name}, {"kind", box.kind}, {"from", box.from},
+                     {"size", {Round(box.size.x()), Round(box.size.y()), Round(box.size.z())}}});
   }
   json frames = {{"t", json::array()}, {"links", json::array()}, {"true_com", json::array()}, {"model_com", json::array()},
                  {"zmp", json::array()}, {"zmp_valid", json::array()}, {"support", json::array()},
@@ -212,7 +227,7 @@ json RunReplay(const fs::path& run) {
     UpdateKinematics(km, q, base, &data);
     UpdateCenterOfMass(km, {}, &data);
     json poses = json::array();
-    for (const LinkBox& box : boxes) {
+    for (const Drawable& box : boxes) {
       const Pose world = data.pose[box.link] * box.in_link;
       const Eigen::Quaterniond r(world.rotation);
       for (const double v : {world.translation.x(), world.translation.y(), world.translation.z(), r.w(), r.x(), r.y(), r.z()}) {

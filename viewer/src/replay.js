@@ -1,4 +1,5 @@
-// The replay page of `counterpoise view`: the robot drawn as its links' inertia boxes, posed from
+// The replay page of `counterpoise view`: the robot drawn as its URDF's primitives or its links'
+// inertia boxes, posed from
 // the trace frame by frame (the poses are computed by the command from the robot model), with the
 // true and model CoM, the measured ZMP, the support polygon and the payload, and two plots below
 // that follow the time scrubber. The data is a JSON block in the page; nothing is fetched.
@@ -99,7 +100,16 @@ function showRun(run) {
 
   const links = run.links.map((link, i) => {
     const hue = (i * 0.137) % 1;
-    const mesh = new THREE.Mesh(new THREE.BoxGeometry(...link.size),
+    const [a, b, c] = link.size;
+    let geometry;
+    if (link.kind === "sphere") {
+      geometry = new THREE.SphereGeometry(a, 24, 16);
+    } else if (link.kind === "cylinder") {
+      geometry = new THREE.CylinderGeometry(a, a, c, 24).rotateX(Math.PI / 2);  // URDF's along z, three's along y
+    } else {
+      geometry = new THREE.BoxGeometry(a, b, c);
+    }
+    const mesh = new THREE.Mesh(geometry,
       new THREE.MeshStandardMaterial({ color: new THREE.Color().setHSL(0.58 + 0.1 * hue, 0.25, 0.55), roughness: 0.7 }));
     scene.add(mesh);
     return mesh;

@@ -105,3 +105,35 @@ def test_bad_input_is_refused_with_exit_2_and_nothing_written(replay, tmp_path):
     assert not (tmp_path / "old.html").exists()
     answer = cli("view", replay / "run", "--out", tmp_path / "no" / "x.html")
     assert answer.returncode == 2 and "does not exist" in answer.stderr
+
+
+def test_primitives_of_the_urdf_are_drawn_and_links_without_them_as_their_inertia(tmp_path):
+    models = os.path.join(os.environ["COUNTERPOISE_SOURCE_DIR"], "plants", "models")
+    shutil.copy(os.path.join(models, "mahru.yaml"), tmp_path)
+    urdf = open(os.path.join(models, "mahru.urdf")).read()
+    pelvis = '<link name="pelvis">'
+    assert pelvis in urdf
+    urdf = urdf.replace(pelvis, pelvis + '<visual><origin xyz="0 0 0.05"/><geometry><box size="0.2 0.3 0.1"/></geometry></visual>'
+                        '<collision><geometry><sphere radius="0.5"/></geometry></collision>', 1)
+    foot = '<link name="l_foot">'
+    assert foot in urdf
+    urdf = urdf.replace(foot, foot + '<collision><geometry><cylinder radius="0.04" length="0.2"/></geometry></collision>', 1)
+    (tmp_path / "mahru.urdf").write_text(urdf)
+    (tmp_path / "e.yaml").write_text(yaml.safe_dump({
+        "duration": 0.05, "control_rate": 200,
+        "plant": {"type": "simbody_humanoid", "simbody_humanoid": {"model": str(tmp_path / "mahru.yaml")}},
+        "controller": {"type": "hold_posture"}}))
+    assert cli("run", tmp_path / "e.yaml", "--out", tmp_path / "run").returncode == 0
+    answer = cli("view", tmp_path / "run", "--out", tmp_path / "replay.html")
+    assert answer.returncode == 0, answer.stderr
+    page = (tmp_path / "replay.html").read_text()
+    data = json.loads(re.search(r'<script type="application/json" id="replay-data">(.*?)</script>', page, re.S).group(1))
+    drawn = {}
+    for link in data["links"]:
+        drawn.setdefault(link["name"], []).append((link["kind"], link["from"], link["size"]))
+    assert drawn["pelvis"] == [("box", "visual or collision", [0.2, 0.3, 0.1])]  # the visual, not the collision
+    assert drawn["l_foot"] == [("cylinder", "visual or collision", [0.04, 0.04, 0.2])]
+    assert drawn["r_foot"][0][:2] == ("box", "inertia")
+    result = chromium("--dump-dom", url=(tmp_path / "replay.html").as_uri() + "#selftest")
+    found = re.search(r'<pre id="selftest">(.*?)</pre>', result.stdout, re.S)
+    assert found and json.loads(found.group(1).replace("&quot;", '"'))["problems"] == []
