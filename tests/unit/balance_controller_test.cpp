@@ -156,6 +156,33 @@ TEST(BalanceController, DcmStabilizerWithAugmentationHoldsFig6OnJvrc1) {
                "dcm_stabilizer, JVRC-1");
 }
 
+// Without augmentation the DCM stabiliser's integral action brings the model CoM back to its
+// reference (docs/dcm.md, "Steady state"): 5 s after the last load, with every closed-loop pole
+// at −ω (ω ≈ 3.5/s), it is there to well under 0.1 mm. The true CoM then stays off by what the
+// objects shift it, which is where no control leaves it: Fig. 4's shift.
+TEST(BalanceController, DcmStabilizerWithoutAugmentationSettlesWhereNoControlDoes) {
+  const auto fig4 = RunPaper("fig4_no_control.yaml", {}, "fig4_for_dcm");
+  const ExperimentConfig config =
+      LoadExperiment(testing::SourcePath("experiments/paper/fig6_control_augmentation.yaml"),
+                     {"controller.type=dcm_stabilizer", "controller.dcm_stabilizer.augmentation=false", "log.every=1"});
+  const auto dir = testing::FreshDir("fig6_dcm_no_augmentation");
+  ASSERT_EQ(RunExperiment(config, {dir / "out", false, "", false}).outcome, Outcome::kCompleted);
+  const testing::CsvTable trace = testing::ReadCsv(dir / "out/trace.csv");
+  double off = 0.0;
+  for (const auto& row : trace.rows) {
+    const double t = row[trace.Column("t")];
+    if (t < 17.0 || t >= 20.0) continue;
+    off = std::max(off, std::hypot(row[trace.Column("ctrl_com_x")] - row[trace.Column("ctrl_com_ref_x")],
+                                   row[trace.Column("ctrl_com_y")] - row[trace.Column("ctrl_com_ref_y")]));
+  }
+  EXPECT_LT(off, 1e-4) << "the model CoM stays " << 1e3 * off << " mm from its reference at 17-20 s";
+  const auto m = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
+  const double delta = fig4["com_shift_toward_load_plateau_m"].get<double>();
+  const double shift = m["com_shift_toward_load_plateau_m"].get<double>();
+  EXPECT_NEAR(shift, delta, 0.2 * delta) << "DCM without augmentation: CoM shift " << shift << " vs Fig. 4's " << delta
+                                         << ", difference " << shift - delta;
+}
+
 // The host's estimate gate and the controller with the paper's Fig. 6 config, fed one real snapshot
 // of the standing humanoid (the host's sensing done) again and again at advancing times, and an
 // estimate the test sets: the estimate timeout policy alone, one tick at a time.
