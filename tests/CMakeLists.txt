@@ -46,6 +46,7 @@ add_executable(counterpoise_tests
   unit/estimator_log_test.cpp
   unit/estimator_conformance_test.cpp
   unit/ceres_transient_test.cpp
+  unit/recursive_ls_test.cpp
   unit/plot_test.cpp
   unit/bad_input_test.cpp
   unit/fuzz_regression_test.cpp

@@ -19,6 +19,7 @@
 #include "core/framework/install_layout.h"
 #include "core/framework/registry.h"
 #include "core/experiment/runner.h"
+#include "core/model/payload_math.h"
 
 namespace counterpoise::cli {
 namespace {
@@ -191,6 +192,7 @@ struct Case {
   double eval_from = 0.0, eval_to = 0.0;
   double change = -1.0;      // a load change (end of its transfer) to time convergence from
   bool full_com = false;     // the whole CoM, or only its part perpendicular to gravity
+  bool observed_com = false; // only the CoM axes the estimate says it observed (none: infinite)
 
   template <class A>
   void Visit(A& a) {
@@ -200,6 +202,8 @@ struct Case {
     a("eval_to", eval_to, Doc("end of the window scored [s]").Required());
     a("change", change, Doc("end of a load change's transfer, to time convergence from; -1: none [s]").Min(-1));
     a("full_com", full_com, Doc("score the whole CoM, not only its part perpendicular to gravity"));
+    a("observed_com", observed_com,
+      Doc("score only the CoM axes the estimate marks observed (an estimate observing none scores infinite)"));
     a.Check(eval_to > eval_from, "eval_to", "a time after eval_from");
     a.Check(eval_from >= replay_from, "eval_from", "a time at or after replay_from");
   }
@@ -216,6 +220,21 @@ struct Simulation {
     a("name", name, Doc("the simulation's name (its run folder under scenarios/)").Required());
     a("estimator_keys", estimator_keys, Doc("estimator keys set where an estimator has them, e.g. tool.tare_duration"));
     a("cases", cases, Doc("the windows of this simulation to score").Required());
+  }
+};
+
+// A recording made from first principles (core/model/payload_math.h, MakeStaticPoseLog), scored
+// over its last pose: the mass, and the CoM on the axes the estimate says it observed. Every
+// estimator gets tool.source: none (the log is the object's alone) and, where it has the key,
+// estimate_bias: true.
+struct Recording {
+  std::string name;
+  StaticPoseLogSpec log;
+
+  template <class A>
+  void Visit(A& a) {
+    a("name", name, Doc("the recording's name, a row of the table").Required());
+    a("log", log, Doc("how the recording is made"));
   }
 };
 
@@ -241,13 +260,32 @@ YAML::Node Merge(const YAML::Node& base, const YAML::Node& over) {
   return merged;
 }
 
-std::vector<Simulation> ReadScenarios(const std::string& path) {
+struct ScenarioFile {
+  std::vector<Simulation> simulations;
+  std::vector<Recording> recordings;
+};
+
+ScenarioFile ReadScenarios(const std::string& path) {
   const YAML::Node root = LoadYamlFile(path);
   const ConfigSource source(path, std::filesystem::path(path).parent_path());
   ConfigReader top(source, root, "");
   top.Claim("experiment");
   top.Claim("simulations");
+  top.Claim("recordings");
   top.Finish();
+  ScenarioFile file;
+  const YAML::Node recordings = Lookup(root, "recordings");
+  if (recordings.IsDefined()) {
+    if (!recordings.IsSequence()) top.Fail("recordings", recordings, "a list of recordings", detail::DescribeNode(recordings));
+    for (std::size_t i = 0; i < recordings.size(); ++i) {
+      const std::string key = "recordings[" + std::to_string(i) + "]";
+      Recording rec;
+      ConfigReader reader(source, recordings[i], key);
+      rec.Visit(reader);
+      reader.Finish();
+      file.recordings.push_back(std::move(rec));
+    }
+  }
   const YAML::Node base = Lookup(root, "experiment");
   if (!base.IsMap()) top.Fail("experiment", base, "a map: the experiment every simulation shares", detail::DescribeNode(base));
   const YAML::Node list = Lookup(root, "simulations");
@@ -275,7 +313,13 @@ std::vector<Simulation> ReadScenarios(const std::string& path) {
     sim.experiment = ReadExperiment(own.IsDefined() ? Merge(base, own) : base, source);
     simulations.push_back(std::move(sim));
   }
-  return simulations;
+  for (const Recording& rec : file.recordings) {
+    if (!names.insert(rec.name).second) {
+      top.Fail("recordings", recordings, "a scenario name used once", "'" + rec.name + "' again");
+    }
+  }
+  file.simulations = std::move(simulations);
+  return file;
 }
 
 std::string DefaultScenarioFile() {
@@ -304,7 +348,13 @@ Score ScoreCase(const Case& c, const std::vector<WristSample>& samples, const Re
     const double err = te.estimate.valid ? std::abs(te.estimate.mass - gt.hands.front().payload_mass) : INFINITY;
     max_kg = std::max(max_kg, err);
     if (gt.hands.front().payload_mass > 0) max_pct = std::max(max_pct, 100.0 * err / gt.hands.front().payload_mass);
-    if (gt.hands.front().payload_mass > 0) {
+    if (gt.hands.front().payload_mass > 0 && c.observed_com) {
+      const Eigen::Vector3d d = te.estimate.com - gt.hands.front().payload_com;
+      double sq = 0;
+      for (int i = 0; i < 3; ++i) sq += te.estimate.com_observed[i] ? d[i] * d[i] : 0.0;
+      const bool none = te.estimate.com_observed.sum() == 0;
+      max_com = std::max(max_com, te.estimate.valid && !none ? 1000.0 * std::sqrt(sq) : INFINITY);
+    } else if (gt.hands.front().payload_mass > 0) {
       Eigen::Vector3d d = te.estimate.com - gt.hands.front().payload_com;
       if (!c.full_com && si < samples.size()) {
         const Eigen::Vector3d down = samples[si].gravity.normalized();
@@ -350,9 +400,18 @@ struct EvaluateOptions {
 int EvaluateEstimators(const EvaluateOptions& o) {
   const auto& registry = GetRegistry<PayloadEstimator>();
   for (const auto& name : o.estimators) registry.Get(name);  // unknown names fail before any run
-  const std::vector<Simulation> simulations = ReadScenarios(o.scenario_file);
+  const ScenarioFile file = ReadScenarios(o.scenario_file);
+  const std::vector<Simulation>& simulations = file.simulations;
   std::vector<Case> all_cases;
   for (const auto& sim : simulations) all_cases.insert(all_cases.end(), sim.cases.begin(), sim.cases.end());
+  for (const auto& rec : file.recordings) {
+    Case c;
+    c.name = rec.name;
+    c.eval_from = (rec.log.poses - 1) * rec.log.pose_time;
+    c.eval_to = rec.log.poses * rec.log.pose_time;
+    c.observed_com = true;
+    all_cases.push_back(c);
+  }
   std::set<std::string> wanted(o.only.begin(), o.only.end());
   for (const auto& name : wanted) {
     bool known = false;
@@ -403,6 +462,23 @@ int EvaluateEstimators(const EvaluateOptions& o) {
     }
   }
 
+  for (const Recording& rec : file.recordings) {
+    if (!wanted.empty() && !wanted.count(rec.name)) continue;
+    std::cerr << "counterpoise: making recording " << rec.name << "\n";
+    const std::vector<WristSample> samples = MakeStaticPoseLog(rec.log);
+    PayloadTruth truth;
+    truth.t = {samples.front().t};
+    truth.mass = {rec.log.mass};
+    truth.com = {rec.log.com};
+    const auto at = std::find_if(all_cases.begin(), all_cases.end(), [&](const Case& c) { return c.name == rec.name; });
+    const std::map<std::string, std::string> keys = {{"estimate_bias", "true"}, {"tool.source", "none"}};
+    for (const auto& name : o.estimators) {
+      const auto estimator = BuildEstimator(name, o.overrides, keys, nullptr);
+      const ReplayResult replay = ReplayWristLog(*estimator, samples, &truth);
+      rows.push_back({rec.name, name, ScoreCase(*at, samples, replay, truth)});
+    }
+  }
+
   // The table, scenario-major, and the same as CSV.
   std::vector<Row> ordered;
   for (const auto& c : all_cases) {
@@ -415,12 +491,12 @@ int EvaluateEstimators(const EvaluateOptions& o) {
   const std::filesystem::path csv_path = out / "estimators.csv";
   std::ofstream csv(csv_path);
   csv << "scenario,estimator,mass_error_pct,mass_error_kg,com_error_mm,converge_s,update_us\n";
-  std::cout << std::left << std::setw(14) << "scenario" << std::setw(18) << "estimator" << std::right
+  std::cout << std::left << std::setw(20) << "scenario" << std::setw(18) << "estimator" << std::right
             << std::setw(12) << "mass err %" << std::setw(12) << "mass err kg" << std::setw(12) << "CoM err mm"
             << std::setw(13) << "converge s" << std::setw(12) << "update us" << "\n";
   for (const auto& r : ordered) {
     const Score& s = r.score;
-    std::cout << std::left << std::setw(14) << r.scenario << std::setw(18) << r.estimator << std::right
+    std::cout << std::left << std::setw(20) << r.scenario << std::setw(18) << r.estimator << std::right
               << std::setw(12) << FormatNumber(s.mass_error_pct, 2) << std::setw(12)
               << FormatNumber(s.mass_error_kg, 4) << std::setw(12) << FormatNumber(s.com_error_mm, 2)
               << std::setw(13) << FormatNumber(s.converge_s, 3) << std::setw(12) << FormatNumber(s.update_us, 2)

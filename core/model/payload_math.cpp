@@ -2,6 +2,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
+#include <random>
 
 namespace counterpoise {
 namespace {
@@ -134,6 +136,78 @@ bool TareState::Feed(double t, const Wrench& compensated, double duration) {
   }
   done = true;
   return false;
+}
+
+double CusumThreshold(double reference, double run_length) {
+  // Solve (e^{x} − x − 1) / 2k² = L for x = 2k·b by fixed point x = ln(2k²L + x + 1), which
+  // converges from below in a few steps for any L of interest (L ≫ 1).
+  const double k = reference;
+  const double target = 2 * k * k * std::max(run_length, 1.0);
+  double x = std::log(target + 1.0);
+  for (int i = 0; i < 20; ++i) x = std::log(target + x + 1.0);
+  return std::max(0.0, x / (2 * k) - 1.166);
+}
+
+bool ChangeDetector::Feed(double t, double z, double false_alarms_per_hour) {
+  if (samples == 0) first_t = t;
+  last_t = t;
+  ++samples;
+  if (samples < 2) return false;
+  // The in-control run length of each side, in samples: half the false alarms are each side's.
+  const double dt = (last_t - first_t) / static_cast<double>(samples - 1);
+  if (!(dt > 0)) return false;
+  threshold = CusumThreshold(kReference, 2.0 * 3600.0 / (false_alarms_per_hour * dt));
+  if (up <= 0) up_since = t;
+  if (down <= 0) down_since = t;
+  up = std::max(0.0, up + z - kReference);
+  down = std::max(0.0, down - z - kReference);
+  if (up > threshold || down > threshold) {
+    alarm_side = up > threshold ? 1 : -1;
+    onset = alarm_side > 0 ? up_since : down_since;
+    up = down = 0.0;
+    return true;
+  }
+  return false;
+}
+
+Eigen::Vector3d StaticPoseGravity(int p, int poses, double g) {
+  const double yaw = 2.4 * p;
+  const double tilt = 1.1 * std::sin(0.7 * p) + 0.3 * static_cast<double>(p) / std::max(1, poses);
+  return Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitX()) *
+         Eigen::Vector3d(0, 0, -g);
+}
+
+std::vector<WristSample> MakeStaticPoseLog(const StaticPoseLogSpec& spec,
+                                           const std::function<RigidBodyInertia(double)>& load) {
+  std::mt19937_64 rng(spec.seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const long per_pose = std::max(1L, std::lround(spec.pose_time * spec.rate));
+  std::vector<WristSample> samples;
+  samples.reserve(static_cast<std::size_t>(per_pose * spec.poses));
+  auto quantise = [](double v, double q) { return q > 0 ? q * std::round(v / q) : v; };
+  for (int p = 0; p < spec.poses; ++p) {
+    for (long k = 0; k < per_pose; ++k) {
+      WristSample s;
+      s.t = p * spec.pose_time + static_cast<double>(k) / spec.rate;
+      s.gravity = StaticPoseGravity(p, spec.poses, spec.gravity);
+      RigidBodyInertia body;
+      body.mass = spec.mass;
+      body.com = spec.com;
+      if (load) body = load(s.t);
+      const Wrench w = CalcStaticBodyWrench(body, s.gravity);
+      // The bias reaches force_bias/torque_bias at drift_until and stays there.
+      const double before = std::min(s.t, spec.drift_until) - spec.drift_until;
+      for (int i = 0; i < 3; ++i) {
+        const double f = w.force[i] + spec.force_bias[i] + spec.force_drift[i] * before + spec.force_sigma * normal(rng);
+        const double n =
+            w.torque[i] + spec.torque_bias[i] + spec.torque_drift[i] * before + spec.torque_sigma * normal(rng);
+        s.wrench.force[i] = quantise(f, spec.force_quantum);
+        s.wrench.torque[i] = quantise(n, spec.torque_quantum);
+      }
+      samples.push_back(s);
+    }
+  }
+  return samples;
 }
 
 }  // namespace counterpoise

@@ -8,6 +8,9 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "core/framework/config.h"
 #include "core/framework/types.h"
@@ -118,5 +121,98 @@ struct TareState {
   /// i.e. while the sample must not be used for estimation.
   bool Feed(double t, const Wrench& compensated, double duration);
 };
+
+/// The change-of-load detector every built-in estimator shares: Page's two-sided CUSUM on a
+/// standardised innovation z (zero mean, unit variance while the load stays as the fit says; the
+/// estimator forms it from its innovation and the innovation's predictive covariance, noise level
+/// included, see docs/estimators.md). The reference is half a predictive standard deviation (it
+/// detects fastest a shift of one: the smallest a single sample cannot resolve; larger shifts are
+/// found sooner still) and the threshold follows from the one key, the false-alarm rate, through
+/// Siegmund's approximation of the in-control run length at the mean sample interval seen so far.
+struct ChangeDetectorConfig {
+  double false_alarms_per_hour = 1.0;
+
+  template <class A>
+  void Visit(A& a) {
+    a("false_alarms_per_hour", false_alarms_per_hour,
+      Doc("how often, on average, a load that does not change is taken for a change (both "
+          "directions together); sets the test's threshold [1/h]")
+          .Greater(0));
+  }
+};
+
+/// The CUSUM threshold h at which the in-control average run length of one side with reference
+/// k is `run_length` samples (Siegmund: ARL = (e^{2kb} − 2kb − 1) / 2k², b = h + 1.166).
+double CusumThreshold(double reference, double run_length);
+
+/// The detector's state: plain data, one per estimator state.
+struct ChangeDetector {
+  static constexpr double kReference = 0.5;  // half of the one-sigma shift it is tuned for
+  double up = 0.0, down = 0.0;                // the two one-sided statistics
+  double up_since = 0.0, down_since = 0.0;    // where each last left zero: the change's onset
+  double first_t = 0.0, last_t = 0.0;
+  long samples = 0;
+  double threshold = 0.0;
+  double onset = 0.0;  // of the last alarm
+  int alarm_side = 0;  // +1: the innovations rose, −1: they fell (at the last alarm)
+
+  /// Feeds one standardised innovation at time t; true on an alarm (a change of load whose onset
+  /// is `onset`), after which both statistics restart at zero.
+  bool Feed(double t, double z, double false_alarms_per_hour);
+  /// Which side is under way: +1 when `up` is the larger statistic, −1 for `down`, 0 at rest.
+  int Side() const { return up > down ? 1 : (down > up ? -1 : 0); }
+};
+
+/// A wrist recording made from first principles, shaped like a wrist sensor's calibration: a load
+/// held still in `poses` poses, `pose_time` apart, sampled at `rate` (one sample a pose at 1 Hz);
+/// wrench = (m·g, c × m·g) in the pose's gravity, plus a sensor bias (constant, or drifting at
+/// `drift` per second until `drift_until` and constant after), white noise and quantisation. The
+/// gravity directions turn about two axes and spread over half a sphere. Seeded: the same spec
+/// always gives the same samples.
+struct StaticPoseLogSpec {
+  int poses = 30;
+  double pose_time = 1.0;
+  double rate = 1000.0;
+  double mass = 1.166;
+  Eigen::Vector3d com = Eigen::Vector3d(0.01, -0.02, 0.08);
+  Eigen::Vector3d force_bias = Eigen::Vector3d(12, -7, 15);
+  Eigen::Vector3d torque_bias = Eigen::Vector3d(0.6, -0.3, 0.8);
+  Eigen::Vector3d force_drift = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_drift = Eigen::Vector3d::Zero();
+  double drift_until = 0.0;
+  double force_sigma = 0.1;
+  double torque_sigma = 0.005;
+  double force_quantum = 0.0;
+  double torque_quantum = 0.0;
+  double gravity = 9.81;
+  std::uint64_t seed = 1;
+
+  template <class A>
+  void Visit(A& a) {
+    a("poses", poses, Doc("static poses, one after another").Min(1));
+    a("pose_time", pose_time, Doc("time from one pose to the next [s]").Greater(0));
+    a("rate", rate, Doc("samples a second [Hz]").Greater(0));
+    a("mass", mass, Doc("the load's mass [kg]").Min(0));
+    a("com", com, Doc("the load's CoM, sensor frame [m]"));
+    a("force_bias", force_bias, Doc("sensor force bias at the end of the drift [N]"));
+    a("torque_bias", torque_bias, Doc("sensor torque bias at the end of the drift [N·m]"));
+    a("force_drift", force_drift, Doc("rate of the force bias until drift_until [N/s]"));
+    a("torque_drift", torque_drift, Doc("rate of the torque bias until drift_until [N·m/s]"));
+    a("drift_until", drift_until, Doc("the bias drifts until this time, then stays [s]").Min(0));
+    a("force_sigma", force_sigma, Doc("white force noise [N]").Min(0));
+    a("torque_sigma", torque_sigma, Doc("white torque noise [N·m]").Min(0));
+    a("force_quantum", force_quantum, Doc("force resolution: readings rounded to it; 0: none [N]").Min(0));
+    a("torque_quantum", torque_quantum, Doc("torque resolution; 0: none [N·m]").Min(0));
+    a("seed", seed, Doc("seed of the noise"));
+  }
+};
+
+/// Gravity in the sensor frame in pose `p` of `poses`.
+Eigen::Vector3d StaticPoseGravity(int p, int poses, double g = 9.81);
+
+/// The samples of a StaticPoseLogSpec; `mass_at`/`com_at`, when given, replace the spec's load at
+/// each sample's time (a change of load during the recording).
+std::vector<WristSample> MakeStaticPoseLog(const StaticPoseLogSpec& spec,
+                                           const std::function<RigidBodyInertia(double)>& load = nullptr);
 
 }  // namespace counterpoise

@@ -1,0 +1,210 @@
+// `kalman`: a Kalman filter on the linear model of `recursive_ls` (estimators/barycentric_model.h):
+// the barycentric parameters θ = (m, m·c, [I_o], [b]) as a state under a small random walk, the
+// wrench rows as measurements. The random walk lets the parameters move slowly (a bias drifting,
+// a load settling in the basket) without a window; steps of load are the shared detector's
+// (core/model/payload_math.h, ChangeDetector) on the standardised innovation, so the filter need
+// not forget quickly to follow them: on an alarm the load's part of the state starts again from
+// the broad prior, while the bias, a property of the sensor, keeps its estimate and covariance.
+//
+// The noise variance of each group (force, torque) is estimated from the innovations:
+// E[eeᵀ] = Φ·P·Φᵀ + R, so the mean of |e|² − tr(Φ·P·Φᵀ) over every sample (plus one sample's worth
+// at the configured sigma) estimates tr(R). The filter is in Joseph form, O(1) a sample in
+// fixed-size storage; the prior, broad, matters only for what the data does not see.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/framework/registry.h"
+#include "core/model/payload_math.h"
+#include "estimators/barycentric_model.h"
+
+namespace counterpoise {
+namespace {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+struct KalmanConfig {
+  bool estimate_inertia = false;
+  bool estimate_bias = false;
+  double force_sigma = 0.1;
+  double torque_sigma = 0.005;
+  double mass_walk = 0.001;
+  double com_walk = 0.0001;
+  double bias_force_walk = 0.01;
+  double bias_torque_walk = 0.0005;
+  double observable_std = 0.001;
+  double valid_mass_std = 0.01;
+  ChangeDetectorConfig change;
+  ToolConfig tool;
+
+  template <class A>
+  void Visit(A& a) {
+    a("estimate_inertia", estimate_inertia, Doc("also estimate the inertia (seen only while the wrist turns)"));
+    a("estimate_bias", estimate_bias,
+      Doc("also estimate a 6-axis sensor bias, a random walk (kept across changes of load)"));
+    a("force_sigma", force_sigma,
+      Doc("force noise the filter starts from; the noise level is then estimated from the innovations [N]")
+          .Greater(0));
+    a("torque_sigma", torque_sigma, Doc("torque noise, likewise [N·m]").Greater(0));
+    a("mass_walk", mass_walk,
+      Doc("random walk of the mass, std after one second (a load settling); steps are the detector's "
+          "[kg/√s]")
+          .Min(0));
+    a("com_walk", com_walk, Doc("random walk of each first-moment entry m·c, std after one second [kg·m/√s]").Min(0));
+    a("bias_force_walk", bias_force_walk, Doc("random walk of the force bias, std after one second [N/√s]").Min(0));
+    a("bias_torque_walk", bias_torque_walk, Doc("random walk of the torque bias [N·m/√s]").Min(0));
+    a("observable_std", observable_std,
+      Doc("a CoM axis counts as observed when its posterior std is below this [m]").Greater(0));
+    a("valid_mass_std", valid_mass_std,
+      Doc("the estimate is valid once the mass's posterior std is below this [kg]").Greater(0));
+    a("change", change, Doc("the shared load-change detector"));
+    a("tool", tool, Doc("the known hand and basket beyond the sensor"));
+  }
+};
+
+class KalmanEstimator final : public PayloadEstimator {
+ public:
+  using Config = KalmanConfig;
+
+  KalmanEstimator(const Config& config, const BuildContext& context)
+      : config_(config),
+        tools_(ResolveTools(config.tool, context.plant)),
+        model_(config.estimate_inertia, config.estimate_bias, false) {
+    walk_var_.setZero(model_.params);
+    walk_var_[0] = config.mass_walk * config.mass_walk;
+    walk_var_.segment<3>(1).setConstant(config.com_walk * config.com_walk);
+    if (model_.bias) {
+      walk_var_.segment<3>(model_.bias_at).setConstant(config.bias_force_walk * config.bias_force_walk);
+      walk_var_.segment<3>(model_.bias_at + 3).setConstant(config.bias_torque_walk * config.bias_torque_walk);
+    }
+  }
+
+  struct State : ComponentState {
+    VecP theta;
+    MatP covariance;
+    double force_var = 0.0, torque_var = 0.0;  // estimated noise variances
+    double force_excess = 0.0, torque_excess = 0.0;  // Σ |e|² − tr(ΦPΦᵀ), each group
+    // The same since each side of the detector left zero: a change's samples, taken back on an alarm.
+    double up_excess[3] = {0, 0, 0}, down_excess[3] = {0, 0, 0};  // force, torque, samples
+    double samples = 0.0;
+    double last_t = NAN;
+    double z = 0.0;
+    long restarts = 0;
+    ChangeDetector detector;
+    RigidBodyInertia tool;
+    TareState tare;
+    PayloadEstimate estimate;
+  };
+
+  std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
+    auto st = std::make_unique<State>();
+    st->tool = tools_.at(static_cast<std::size_t>(run.wrist));
+    st->theta.setZero(model_.params);
+    st->covariance = model_.prior_std.cwiseAbs2().asDiagonal();
+    st->force_var = config_.force_sigma * config_.force_sigma;
+    st->torque_var = config_.torque_sigma * config_.torque_sigma;
+    return st;
+  }
+
+  PayloadEstimate Update(const EstimatorInput& input, ComponentState& base) const override {
+    State& st = base.As<State>();
+    const WristSample& s = input.sample;
+    if (st.tare.Feed(s.t, CompensateTool(s, st.tool, Wrench{}), config_.tool.tare_duration)) return st.estimate;
+    const Vector6 y = ToVector(CompensateTool(s, st.tool, st.tare.bias));
+    Regressor phi;
+    model_.Fill(s, 0.0, &phi);
+
+    // Predict: the random walk over the time since the last sample.
+    if (!std::isnan(st.last_t)) st.covariance.diagonal() += walk_var_ * std::max(0.0, s.t - st.last_t);
+    st.last_t = s.t;
+
+    st.z = model_.StandardisedInnovation(phi, y, st.theta, st.covariance, st.force_var, st.torque_var,
+                                         st.estimate.mass > 0 ? st.estimate.com : Eigen::Vector3d::Zero());
+    const bool up_fresh = st.detector.up <= 0, down_fresh = st.detector.down <= 0;
+    const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
+    if (up_fresh) std::fill(st.up_excess, st.up_excess + 3, 0.0);
+    if (down_fresh) std::fill(st.down_excess, st.down_excess + 3, 0.0);
+    if (alarm) {
+      const double* pending = st.detector.alarm_side > 0 ? st.up_excess : st.down_excess;
+      st.force_excess -= pending[0];
+      st.torque_excess -= pending[1];
+      st.samples -= pending[2];
+      std::fill(st.up_excess, st.up_excess + 3, 0.0);
+      std::fill(st.down_excess, st.down_excess + 3, 0.0);
+      Restart(st);
+    }
+
+    // Update, in Joseph form.
+    const Vector6 e = y - phi * st.theta;
+    const Regressor PhiP = phi * st.covariance;  // 6 × p
+    Matrix6 S = PhiP * phi.transpose();
+    const double predicted_f = S.diagonal().head<3>().sum(), predicted_n = S.diagonal().tail<3>().sum();
+    S.diagonal().head<3>().array() += st.force_var;
+    S.diagonal().tail<3>().array() += st.torque_var;
+    const Eigen::LLT<Matrix6> llt(S);
+    const Regressor gain_t = llt.solve(PhiP);  // Kᵀ = S⁻¹ Φ P
+    st.theta.noalias() += gain_t.transpose() * e;
+    MatP ikh = -gain_t.transpose() * phi;
+    ikh.diagonal().array() += 1.0;
+    MatP next = ikh * st.covariance * ikh.transpose();
+    Eigen::Matrix<double, 6, 1> r;
+    r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
+    next.noalias() += gain_t.transpose() * r.asDiagonal() * gain_t;
+    st.covariance = 0.5 * (next + next.transpose());
+
+    // The noise level from the innovations.
+    const double excess_f = e.head<3>().squaredNorm() - predicted_f, excess_n = e.tail<3>().squaredNorm() - predicted_n;
+    if (!alarm) {  // the alarm's own sample belongs to the change
+      st.force_excess += excess_f;
+      st.torque_excess += excess_n;
+      st.samples += 1.0;
+      for (double* pending : {st.up_excess, st.down_excess}) {
+        pending[0] += excess_f;
+        pending[1] += excess_n;
+        pending[2] += 1.0;
+      }
+    }
+    const double sf2 = config_.force_sigma * config_.force_sigma, sn2 = config_.torque_sigma * config_.torque_sigma;
+    st.force_var = std::max(0.01 * sf2, (3 * sf2 + st.force_excess) / (3 + 3 * st.samples));
+    st.torque_var = std::max(0.01 * sn2, (3 * sn2 + st.torque_excess) / (3 + 3 * st.samples));
+
+    model_.FillEstimate(st.theta, st.covariance, config_.observable_std, config_.valid_mass_std, &st.estimate);
+    return st.estimate;
+  }
+
+  std::vector<std::string> TraceColumns() const override {
+    return {"restarts", "innovation_z", "noise_force", "noise_torque"};
+  }
+  void AppendTrace(const ComponentState& base, std::vector<double>* row) const override {
+    const State& st = base.As<State>();
+    row->push_back(static_cast<double>(st.restarts));
+    row->push_back(st.z);
+    row->push_back(std::sqrt(st.force_var));
+    row->push_back(std::sqrt(st.torque_var));
+  }
+
+ private:
+  // A change of load: the load's parameters start again from the prior, uncorrelated with the
+  // bias, which keeps its estimate and covariance.
+  void Restart(State& st) const {
+    ++st.restarts;
+    const int l = model_.load_params, p = model_.params;
+    st.theta.head(l).setZero();
+    st.covariance.topRightCorner(l, p - l).setZero();
+    st.covariance.bottomLeftCorner(p - l, l).setZero();
+    st.covariance.topLeftCorner(l, l) = model_.prior_std.head(l).cwiseAbs2().asDiagonal();
+  }
+
+  Config config_;
+  std::vector<RigidBodyInertia> tools_;
+  BarycentricModel model_;
+  VecP walk_var_;
+};
+
+COUNTERPOISE_REGISTER_ESTIMATOR(KalmanEstimator, "kalman",
+                                "Kalman filter on the barycentric parameters (mass, first moment, optionally inertia "
+                                "and sensor bias) under a small random walk, with the shared change detector");
+
+}  // namespace
+}  // namespace counterpoise

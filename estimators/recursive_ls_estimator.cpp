@@ -1,0 +1,316 @@
+// `recursive_ls`: exact least squares of the held object's wrench, linear in its barycentric
+// parameters (Atkeson, An, Hollerbach 1986): mass m, first moment h = m·c and optionally the
+// inertia I_o about the sensor origin, plus optionally a 6-axis sensor bias b₀ (+ b₁·t, a drift):
+//   f = m·(g − a) − ([α]× + [ω]×[ω]×)·h,   n = h×(g − a) − I_o·α − ω×(I_o·ω)   (+ b₀ + b₁·t).
+// Derivation and study: docs/estimators.md.
+//
+// - Information form. The sums Φᵀ_fΦ_f, Φᵀ_fy_f, y_fᵀy_f (and the same for the torque rows) over
+//   every sample since the last change of load are updated in O(1) a sample, in fixed-size storage:
+//   nothing is allocated in the tick. Force and torque rows are kept apart so that each is weighted
+//   by its own noise level, estimated from its own residuals (below).
+// - The noise level. The residual sum of squares follows exactly from the sums; pooled over every
+//   load seen so far it gives the noise variance of each group (a prior of one sample at the
+//   configured sigma), so a sensor noisier than its config, or quantised, weighs and tests its
+//   samples at its real noise.
+// - A prior only where the data is blind. In coordinates whitened by a broad prior (wider than any
+//   load the hand can hold), each eigen-direction of the data's information gets prior information
+//   only for what the data lacks of the prior's (max(0, 1 − λ)): where the data knows more than the
+//   prior, the prior does not touch the solution. The posterior covariance comes from the same
+//   decomposition; the CoM axes whose std is under observable_std are the observed ones.
+// - Changes of load: the shared detector (core/model/payload_math.h, ChangeDetector) on each
+//   sample's innovation along the direction a change of mass moves it, standardised by its
+//   predictive covariance (the noise level plus what the fit has not yet separated). Two candidate
+//   sums, started where each side of the CUSUM last left zero, become the new load's sums on an
+//   alarm: the samples since the change's onset are not lost. The bias is a property of the sensor,
+//   not of the load: its information is carried over (the old load's parameters marginalised out).
+// - Optionally, forgetting with a time constant in seconds (memory), never a count of samples.
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <string>
+
+#include "core/framework/registry.h"
+#include "core/model/payload_math.h"
+#include "estimators/barycentric_model.h"
+
+namespace counterpoise {
+namespace {
+
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+struct RecursiveLsConfig {
+  bool estimate_inertia = false;
+  bool estimate_bias = false;
+  std::string bias_drift = "none";
+  double force_sigma = 0.1;
+  double torque_sigma = 0.005;
+  double memory = 0.0;
+  double observable_std = 0.001;
+  double valid_mass_std = 0.01;
+  ChangeDetectorConfig change;
+  ToolConfig tool;
+
+  template <class A>
+  void Visit(A& a) {
+    a("estimate_inertia", estimate_inertia, Doc("also fit the inertia (seen only while the wrist turns)"));
+    a("estimate_bias", estimate_bias,
+      Doc("also fit a 6-axis sensor bias (told from the mass only by several poses; kept across changes "
+          "of load)"));
+    a("bias_drift", bias_drift,
+      Doc("with estimate_bias: none (a constant bias) or linear (constant plus a rate, b₀ + b₁·t)")
+          .OneOf({"none", "linear"}));
+    a("force_sigma", force_sigma,
+      Doc("force noise the fit starts from; the noise level is then estimated from the residuals [N]").Greater(0));
+    a("torque_sigma", torque_sigma, Doc("torque noise, likewise [N·m]").Greater(0));
+    a("memory", memory,
+      Doc("time constant of an exponential forgetting of old samples; 0: every sample since the last "
+          "detected change of load [s]")
+          .Min(0));
+    a("observable_std", observable_std,
+      Doc("a CoM axis counts as observed when its posterior std is below this [m]").Greater(0));
+    a("valid_mass_std", valid_mass_std,
+      Doc("the estimate is valid once the mass's posterior std is below this [kg]").Greater(0));
+    a("change", change, Doc("the shared load-change detector"));
+    a("tool", tool, Doc("the known hand and basket beyond the sensor"));
+  }
+};
+
+// The data of one load: the information sums of the force rows and of the torque rows.
+struct Sums {
+  MatP force_info, torque_info;  // Φᵀ_f Φ_f, Φᵀ_n Φ_n
+  VecP force_rhs, torque_rhs;    // Φᵀ_f y_f, Φᵀ_n y_n
+  double force_yy = 0.0, torque_yy = 0.0;
+  double count = 0.0;  // samples (weighted, with forgetting)
+
+  void Clear(int p) {
+    force_info.setZero(p, p);
+    torque_info.setZero(p, p);
+    force_rhs.setZero(p);
+    torque_rhs.setZero(p);
+    force_yy = torque_yy = count = 0.0;
+  }
+  void Add(const Regressor& phi, const Vector6& y) {
+    force_info.noalias() += phi.topRows<3>().transpose() * phi.topRows<3>();
+    torque_info.noalias() += phi.bottomRows<3>().transpose() * phi.bottomRows<3>();
+    force_rhs.noalias() += phi.topRows<3>().transpose() * y.head<3>();
+    torque_rhs.noalias() += phi.bottomRows<3>().transpose() * y.tail<3>();
+    force_yy += y.head<3>().squaredNorm();
+    torque_yy += y.tail<3>().squaredNorm();
+    count += 1.0;
+  }
+  void Scale(double s) {
+    force_info *= s;
+    torque_info *= s;
+    force_rhs *= s;
+    torque_rhs *= s;
+    force_yy *= s;
+    torque_yy *= s;
+    count *= s;
+  }
+  void Subtract(const Sums& o) {
+    force_info -= o.force_info;
+    torque_info -= o.torque_info;
+    force_rhs -= o.force_rhs;
+    torque_rhs -= o.torque_rhs;
+    force_yy -= o.force_yy;
+    torque_yy -= o.torque_yy;
+    count -= o.count;
+  }
+  // Residual sums of squares of each group at θ.
+  double ForceRss(const VecP& th) const {
+    return std::max(0.0, force_yy - 2 * th.dot(force_rhs) + th.dot(force_info * th));
+  }
+  double TorqueRss(const VecP& th) const {
+    return std::max(0.0, torque_yy - 2 * th.dot(torque_rhs) + th.dot(torque_info * th));
+  }
+};
+
+class RecursiveLsEstimator final : public PayloadEstimator {
+ public:
+  using Config = RecursiveLsConfig;
+
+  RecursiveLsEstimator(const Config& config, const BuildContext& context)
+      : config_(config),
+        tools_(ResolveTools(config.tool, context.plant)),
+        model_(config.estimate_inertia, config.estimate_bias, config.bias_drift == "linear"),
+        params_(model_.params),
+        load_params_(model_.load_params),
+        prior_std_(model_.prior_std) {}
+
+  struct State : ComponentState {
+    Sums load, up, down;  // since the change; since each CUSUM side left zero
+    MatP kept_info;       // information carried over from earlier loads (the bias's)
+    VecP kept_rhs;
+    VecP theta;
+    MatP covariance;
+    MatP system;  // scratch: the whitened information
+    Eigen::SelfAdjointEigenSolver<MatP> eigen;
+    double pooled_force_rss = 0.0, pooled_torque_rss = 0.0;  // of earlier loads
+    double pooled_force_dof = 0.0, pooled_torque_dof = 0.0;
+    double force_var = 0.0, torque_var = 0.0;  // estimated noise variances
+    double seen = 0.0;                         // directions the data determines
+    double t0 = NAN, last_t = NAN;
+    double z = 0.0;
+    long restarts = 0;
+    ChangeDetector detector;
+    RigidBodyInertia tool;
+    TareState tare;
+    PayloadEstimate estimate;
+  };
+
+  std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
+    auto st = std::make_unique<State>();
+    st->tool = tools_.at(static_cast<std::size_t>(run.wrist));
+    st->load.Clear(params_);
+    st->up.Clear(params_);
+    st->down.Clear(params_);
+    st->kept_info.setZero(params_, params_);
+    st->kept_rhs.setZero(params_);
+    st->theta.setZero(params_);
+    st->covariance = prior_std_.cwiseAbs2().asDiagonal();
+    st->system.setZero(params_, params_);
+    st->eigen = Eigen::SelfAdjointEigenSolver<MatP>(params_);
+    st->force_var = config_.force_sigma * config_.force_sigma;
+    st->torque_var = config_.torque_sigma * config_.torque_sigma;
+    return st;
+  }
+
+  PayloadEstimate Update(const EstimatorInput& input, ComponentState& base) const override {
+    State& st = base.As<State>();
+    const WristSample& s = input.sample;
+    if (st.tare.Feed(s.t, CompensateTool(s, st.tool, Wrench{}), config_.tool.tare_duration)) return st.estimate;
+    const Vector6 y = ToVector(CompensateTool(s, st.tool, st.tare.bias));
+    if (std::isnan(st.t0)) st.t0 = s.t;
+    Regressor phi;
+    model_.Fill(s, s.t - st.t0, &phi);
+
+    if (config_.memory > 0 && !std::isnan(st.last_t)) {
+      const double keep = std::exp(-(s.t - st.last_t) / config_.memory);
+      st.load.Scale(keep);
+      st.up.Scale(keep);
+      st.down.Scale(keep);
+    }
+    st.last_t = s.t;
+
+    st.z = model_.StandardisedInnovation(phi, y, st.theta, st.covariance, st.force_var, st.torque_var,
+                                         st.estimate.mass > 0 ? st.estimate.com : Eigen::Vector3d::Zero());
+
+    const bool up_fresh = st.detector.up <= 0, down_fresh = st.detector.down <= 0;
+    const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
+    if (up_fresh) st.up.Clear(params_);
+    if (down_fresh) st.down.Clear(params_);
+    st.load.Add(phi, y);
+    st.up.Add(phi, y);
+    st.down.Add(phi, y);
+    if (alarm) Restart(st, st.detector.alarm_side > 0 ? st.up : st.down);
+    if (st.detector.up <= 0) st.up.Clear(params_);
+    if (st.detector.down <= 0) st.down.Clear(params_);
+
+    Solve(st);
+    UpdateNoise(st);
+    FillEstimate(st);
+    return st.estimate;
+  }
+
+  std::vector<std::string> TraceColumns() const override {
+    return {"restarts", "innovation_z", "noise_force", "noise_torque"};
+  }
+  void AppendTrace(const ComponentState& base, std::vector<double>* row) const override {
+    const State& st = base.As<State>();
+    row->push_back(static_cast<double>(st.restarts));
+    row->push_back(st.z);
+    row->push_back(std::sqrt(st.force_var));
+    row->push_back(std::sqrt(st.torque_var));
+  }
+
+ private:
+  // The information of the data at the current noise levels, plus what earlier loads left.
+  void Information(const State& st, const Sums& sums, MatP* info, VecP* rhs) const {
+    *info = sums.force_info / st.force_var + sums.torque_info / st.torque_var + st.kept_info;
+    *rhs = sums.force_rhs / st.force_var + sums.torque_rhs / st.torque_var + st.kept_rhs;
+  }
+
+  // θ and its covariance, with the broad prior (centred at 0) only on the directions where the
+  // data's whitened information is below the prior's.
+  void Solve(State& st) const {
+    VecP rhs(params_);
+    Information(st, st.load, &st.system, &rhs);
+    st.system = prior_std_.asDiagonal() * st.system * prior_std_.asDiagonal();
+    st.eigen.compute(st.system);
+    const auto& lambda = st.eigen.eigenvalues();
+    const auto& V = st.eigen.eigenvectors();
+    VecP inv(params_);
+    st.seen = 0;
+    for (int i = 0; i < params_; ++i) {
+      inv[i] = 1.0 / std::max(lambda[i], 1.0);
+      if (lambda[i] > 1.0) st.seen += 1;
+    }
+    // P = D V diag(inv) Vᵀ D, θ = P·rhs.
+    st.covariance.noalias() = V * inv.asDiagonal() * V.transpose();
+    st.covariance = prior_std_.asDiagonal() * st.covariance * prior_std_.asDiagonal();
+    st.theta.noalias() = st.covariance * rhs;
+  }
+
+  // The noise variance of each group: residuals of this load and of earlier ones, plus one
+  // sample's worth at the configured sigma; each group's share of the fitted directions.
+  void UpdateNoise(State& st) const {
+    const double share = 0.5 * st.seen;
+    const double f_dof = std::max(0.0, 3 * st.load.count - share), n_dof = std::max(0.0, 3 * st.load.count - share);
+    const double sf2 = config_.force_sigma * config_.force_sigma, sn2 = config_.torque_sigma * config_.torque_sigma;
+    st.force_var = (3 * sf2 + st.pooled_force_rss + (f_dof > 0 ? st.load.ForceRss(st.theta) : 0.0)) /
+                   (3 + st.pooled_force_dof + f_dof);
+    st.torque_var = (3 * sn2 + st.pooled_torque_rss + (n_dof > 0 ? st.load.TorqueRss(st.theta) : 0.0)) /
+                    (3 + st.pooled_torque_dof + n_dof);
+  }
+
+  // A change of load: the new load's sums are the candidate's; the old load's samples (the sums
+  // minus the candidate's) leave their residuals to the noise estimate and, with the old load's
+  // parameters marginalised out, their information about the bias.
+  void Restart(State& st, const Sums& candidate) const {
+    ++st.restarts;
+    st.load.Subtract(candidate);
+    MatP info;
+    VecP rhs;
+    Information(st, st.load, &info, &rhs);
+    const VecP old_theta = SolveRegularised(info, rhs);
+    const double share = 0.5 * std::min<double>(params_, 6 * st.load.count);
+    st.pooled_force_rss += st.load.ForceRss(old_theta);
+    st.pooled_torque_rss += st.load.TorqueRss(old_theta);
+    st.pooled_force_dof += std::max(0.0, 3 * st.load.count - share);
+    st.pooled_torque_dof += std::max(0.0, 3 * st.load.count - share);
+    st.kept_info.setZero(params_, params_);
+    st.kept_rhs.setZero(params_);
+    const int l = load_params_, b = params_ - load_params_;
+    if (b > 0) {
+      MatP ll = info.topLeftCorner(l, l);
+      for (int i = 0; i < l; ++i) ll(i, i) += 1.0 / (prior_std_[i] * prior_std_[i]);
+      const Eigen::LDLT<MatP> ldlt(ll);
+      const MatP lb = info.topRightCorner(l, b);
+      st.kept_info.bottomRightCorner(b, b) = info.bottomRightCorner(b, b) - lb.transpose() * ldlt.solve(lb);
+      st.kept_rhs.tail(b) = rhs.tail(b) - lb.transpose() * ldlt.solve(VecP(rhs.head(l)));
+    }
+    st.load = candidate;
+  }
+
+  VecP SolveRegularised(MatP info, const VecP& rhs) const {
+    for (int i = 0; i < params_; ++i) info(i, i) += 1.0 / (prior_std_[i] * prior_std_[i]);
+    return info.ldlt().solve(rhs);
+  }
+
+  void FillEstimate(State& st) const {
+    model_.FillEstimate(st.theta, st.covariance, config_.observable_std, config_.valid_mass_std, &st.estimate);
+  }
+
+  Config config_;
+  std::vector<RigidBodyInertia> tools_;
+  BarycentricModel model_;
+  int params_, load_params_;
+  VecP prior_std_;
+};
+
+COUNTERPOISE_REGISTER_ESTIMATOR(RecursiveLsEstimator, "recursive_ls",
+                                "exact least squares in the barycentric parameters (mass, first moment, optionally "
+                                "inertia and a drifting sensor bias), O(1) a sample, with the shared change detector");
+
+}  // namespace
+}  // namespace counterpoise
