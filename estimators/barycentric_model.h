@@ -20,6 +20,57 @@ using MatP = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBaryce
 using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBarycentricParams, 1>;
 using Regressor = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxBarycentricParams>;
 
+/// Information sums of samples, the force rows and the torque rows apart (each group is weighted
+/// by its own noise level).
+struct Sums {
+  MatP force_info, torque_info;  // Φᵀ_f Φ_f, Φᵀ_n Φ_n
+  VecP force_rhs, torque_rhs;    // Φᵀ_f y_f, Φᵀ_n y_n
+  double force_yy = 0.0, torque_yy = 0.0;
+  double count = 0.0;  // samples (weighted, with forgetting)
+
+  void Clear(int p) {
+    force_info.setZero(p, p);
+    torque_info.setZero(p, p);
+    force_rhs.setZero(p);
+    torque_rhs.setZero(p);
+    force_yy = torque_yy = count = 0.0;
+  }
+  void Add(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y) {
+    force_info.noalias() += phi.topRows<3>().transpose() * phi.topRows<3>();
+    torque_info.noalias() += phi.bottomRows<3>().transpose() * phi.bottomRows<3>();
+    force_rhs.noalias() += phi.topRows<3>().transpose() * y.head<3>();
+    torque_rhs.noalias() += phi.bottomRows<3>().transpose() * y.tail<3>();
+    force_yy += y.head<3>().squaredNorm();
+    torque_yy += y.tail<3>().squaredNorm();
+    count += 1.0;
+  }
+  void Scale(double s) {
+    force_info *= s;
+    torque_info *= s;
+    force_rhs *= s;
+    torque_rhs *= s;
+    force_yy *= s;
+    torque_yy *= s;
+    count *= s;
+  }
+  void Subtract(const Sums& o) {
+    force_info -= o.force_info;
+    torque_info -= o.torque_info;
+    force_rhs -= o.force_rhs;
+    torque_rhs -= o.torque_rhs;
+    force_yy -= o.force_yy;
+    torque_yy -= o.torque_yy;
+    count -= o.count;
+  }
+  // Residual sums of squares of each group at θ.
+  double ForceRss(const VecP& th) const {
+    return std::max(0.0, force_yy - 2 * th.dot(force_rhs) + th.dot(force_info * th));
+  }
+  double TorqueRss(const VecP& th) const {
+    return std::max(0.0, torque_yy - 2 * th.dot(torque_rhs) + th.dot(torque_info * th));
+  }
+};
+
 /// Which parameters are fitted, where they sit in θ, and the broad prior that acts only where the
 /// data is blind: wider than any load a hand holds, than any bias a sensor carries, than any drift
 /// over an hour.

@@ -6,9 +6,8 @@
 // not forget quickly to follow them: on an alarm the load's part of the state starts again from
 // the broad prior, while the bias, a property of the sensor, keeps its estimate and covariance.
 //
-// The noise variance of each group (force, torque) is estimated from the innovations:
-// E[eeᵀ] = Φ·P·Φᵀ + R, so the mean of |e|² − tr(Φ·P·Φᵀ) over every sample (plus one sample's worth
-// at the configured sigma) estimates tr(R). The filter is in Joseph form, O(1) a sample in
+// The noise variance of each group (force, torque) is estimated from the residuals after each
+// update (plus one sample's worth at the configured sigma), see Update. The filter is in Joseph form, O(1) a sample in
 // fixed-size storage; the prior, broad, matters only for what the data does not see.
 #include <algorithm>
 #include <cmath>
@@ -31,8 +30,8 @@ struct KalmanConfig {
   double torque_sigma = 0.005;
   double mass_walk = 0.001;
   double com_walk = 0.0001;
-  double bias_force_walk = 0.01;
-  double bias_torque_walk = 0.0005;
+  double bias_force_walk = 0.05;
+  double bias_torque_walk = 0.0025;
   double observable_std = 0.001;
   double valid_mass_std = 0.01;
   ChangeDetectorConfig change;
@@ -87,6 +86,7 @@ class KalmanEstimator final : public PayloadEstimator {
     double force_excess = 0.0, torque_excess = 0.0;  // Σ |e|² − tr(ΦPΦᵀ), each group
     // The same since each side of the detector left zero: a change's samples, taken back on an alarm.
     double up_excess[3] = {0, 0, 0}, down_excess[3] = {0, 0, 0};  // force, torque, samples
+    Sums up, down;  // the samples since each side left zero, for the new load on an alarm
     double samples = 0.0;
     double last_t = NAN;
     double z = 0.0;
@@ -101,6 +101,8 @@ class KalmanEstimator final : public PayloadEstimator {
     auto st = std::make_unique<State>();
     st->tool = tools_.at(static_cast<std::size_t>(run.wrist));
     st->theta.setZero(model_.params);
+    st->up.Clear(model_.params);
+    st->down.Clear(model_.params);
     st->covariance = model_.prior_std.cwiseAbs2().asDiagonal();
     st->force_var = config_.force_sigma * config_.force_sigma;
     st->torque_var = config_.torque_sigma * config_.torque_sigma;
@@ -125,6 +127,8 @@ class KalmanEstimator final : public PayloadEstimator {
     const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
     if (up_fresh) std::fill(st.up_excess, st.up_excess + 3, 0.0);
     if (down_fresh) std::fill(st.down_excess, st.down_excess + 3, 0.0);
+    if (up_fresh) st.up.Clear(model_.params);
+    if (down_fresh) st.down.Clear(model_.params);
     if (alarm) {
       const double* pending = st.detector.alarm_side > 0 ? st.up_excess : st.down_excess;
       st.force_excess -= pending[0];
@@ -132,14 +136,18 @@ class KalmanEstimator final : public PayloadEstimator {
       st.samples -= pending[2];
       std::fill(st.up_excess, st.up_excess + 3, 0.0);
       std::fill(st.down_excess, st.down_excess + 3, 0.0);
-      Restart(st);
+      Restart(st, st.detector.alarm_side > 0 ? st.up : st.down);
+      st.up.Clear(model_.params);
+      st.down.Clear(model_.params);
+    } else {
+      st.up.Add(phi, y);
+      st.down.Add(phi, y);
     }
 
     // Update, in Joseph form.
     const Vector6 e = y - phi * st.theta;
     const Regressor PhiP = phi * st.covariance;  // 6 × p
     Matrix6 S = PhiP * phi.transpose();
-    const double predicted_f = S.diagonal().head<3>().sum(), predicted_n = S.diagonal().tail<3>().sum();
     S.diagonal().head<3>().array() += st.force_var;
     S.diagonal().tail<3>().array() += st.torque_var;
     const Eigen::LLT<Matrix6> llt(S);
@@ -153,8 +161,12 @@ class KalmanEstimator final : public PayloadEstimator {
     next.noalias() += gain_t.transpose() * r.asDiagonal() * gain_t;
     st.covariance = 0.5 * (next + next.transpose());
 
-    // The noise level from the innovations.
-    const double excess_f = e.head<3>().squaredNorm() - predicted_f, excess_n = e.tail<3>().squaredNorm() - predicted_n;
+    // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
+    // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself.
+    const Vector6 residual = y - phi * st.theta;
+    const Matrix6 explained = phi * st.covariance * phi.transpose();
+    const double excess_f = residual.head<3>().squaredNorm() + explained.diagonal().head<3>().sum();
+    const double excess_n = residual.tail<3>().squaredNorm() + explained.diagonal().tail<3>().sum();
     if (!alarm) {  // the alarm's own sample belongs to the change
       st.force_excess += excess_f;
       st.torque_excess += excess_n;
@@ -166,8 +178,8 @@ class KalmanEstimator final : public PayloadEstimator {
       }
     }
     const double sf2 = config_.force_sigma * config_.force_sigma, sn2 = config_.torque_sigma * config_.torque_sigma;
-    st.force_var = std::max(0.01 * sf2, (3 * sf2 + st.force_excess) / (3 + 3 * st.samples));
-    st.torque_var = std::max(0.01 * sn2, (3 * sn2 + st.torque_excess) / (3 + 3 * st.samples));
+    st.force_var = (3 * sf2 + st.force_excess) / (3 + 3 * st.samples);
+    st.torque_var = (3 * sn2 + st.torque_excess) / (3 + 3 * st.samples);
 
     model_.FillEstimate(st.theta, st.covariance, config_.observable_std, config_.valid_mass_std, &st.estimate);
     return st.estimate;
@@ -186,14 +198,23 @@ class KalmanEstimator final : public PayloadEstimator {
 
  private:
   // A change of load: the load's parameters start again from the prior, uncorrelated with the
-  // bias, which keeps its estimate and covariance.
-  void Restart(State& st) const {
+  // bias, which keeps its estimate and covariance; the samples since the change's onset (before
+  // this one, which the update adds) then inform the new load, the bias taken at its estimate.
+  void Restart(State& st, const Sums& since) const {
     ++st.restarts;
     const int l = model_.load_params, p = model_.params;
-    st.theta.head(l).setZero();
+    MatP info = since.force_info / st.force_var + since.torque_info / st.torque_var;
+    VecP rhs = since.force_rhs / st.force_var + since.torque_rhs / st.torque_var;
+    MatP ll = info.topLeftCorner(l, l);
+    for (int i = 0; i < l; ++i) ll(i, i) += 1.0 / (model_.prior_std[i] * model_.prior_std[i]);
+    VecP r = rhs.head(l);
+    if (p > l) r.noalias() -= info.topRightCorner(l, p - l) * st.theta.tail(p - l);
+    const Eigen::LDLT<MatP> ldlt(ll);
+    MatP identity = MatP::Identity(l, l);
+    st.covariance.topLeftCorner(l, l) = ldlt.solve(identity);
+    st.theta.head(l) = ldlt.solve(r);
     st.covariance.topRightCorner(l, p - l).setZero();
     st.covariance.bottomLeftCorner(p - l, l).setZero();
-    st.covariance.topLeftCorner(l, l) = model_.prior_std.head(l).cwiseAbs2().asDiagonal();
   }
 
   Config config_;

@@ -75,56 +75,6 @@ struct RecursiveLsConfig {
   }
 };
 
-// The data of one load: the information sums of the force rows and of the torque rows.
-struct Sums {
-  MatP force_info, torque_info;  // Φᵀ_f Φ_f, Φᵀ_n Φ_n
-  VecP force_rhs, torque_rhs;    // Φᵀ_f y_f, Φᵀ_n y_n
-  double force_yy = 0.0, torque_yy = 0.0;
-  double count = 0.0;  // samples (weighted, with forgetting)
-
-  void Clear(int p) {
-    force_info.setZero(p, p);
-    torque_info.setZero(p, p);
-    force_rhs.setZero(p);
-    torque_rhs.setZero(p);
-    force_yy = torque_yy = count = 0.0;
-  }
-  void Add(const Regressor& phi, const Vector6& y) {
-    force_info.noalias() += phi.topRows<3>().transpose() * phi.topRows<3>();
-    torque_info.noalias() += phi.bottomRows<3>().transpose() * phi.bottomRows<3>();
-    force_rhs.noalias() += phi.topRows<3>().transpose() * y.head<3>();
-    torque_rhs.noalias() += phi.bottomRows<3>().transpose() * y.tail<3>();
-    force_yy += y.head<3>().squaredNorm();
-    torque_yy += y.tail<3>().squaredNorm();
-    count += 1.0;
-  }
-  void Scale(double s) {
-    force_info *= s;
-    torque_info *= s;
-    force_rhs *= s;
-    torque_rhs *= s;
-    force_yy *= s;
-    torque_yy *= s;
-    count *= s;
-  }
-  void Subtract(const Sums& o) {
-    force_info -= o.force_info;
-    torque_info -= o.torque_info;
-    force_rhs -= o.force_rhs;
-    torque_rhs -= o.torque_rhs;
-    force_yy -= o.force_yy;
-    torque_yy -= o.torque_yy;
-    count -= o.count;
-  }
-  // Residual sums of squares of each group at θ.
-  double ForceRss(const VecP& th) const {
-    return std::max(0.0, force_yy - 2 * th.dot(force_rhs) + th.dot(force_info * th));
-  }
-  double TorqueRss(const VecP& th) const {
-    return std::max(0.0, torque_yy - 2 * th.dot(torque_rhs) + th.dot(torque_info * th));
-  }
-};
-
 class RecursiveLsEstimator final : public PayloadEstimator {
  public:
   using Config = RecursiveLsConfig;
@@ -225,16 +175,17 @@ class RecursiveLsEstimator final : public PayloadEstimator {
 
  private:
   // The information of the data at the current noise levels, plus what earlier loads left.
-  void Information(const State& st, const Sums& sums, MatP* info, VecP* rhs) const {
-    *info = sums.force_info / st.force_var + sums.torque_info / st.torque_var + st.kept_info;
-    *rhs = sums.force_rhs / st.force_var + sums.torque_rhs / st.torque_var + st.kept_rhs;
+  void Information(const State& st, const Sums& sums, double force_var, double torque_var, MatP* info,
+                   VecP* rhs) const {
+    *info = sums.force_info / force_var + sums.torque_info / torque_var + st.kept_info;
+    *rhs = sums.force_rhs / force_var + sums.torque_rhs / torque_var + st.kept_rhs;
   }
 
   // θ and its covariance, with the broad prior (centred at 0) only on the directions where the
   // data's whitened information is below the prior's.
   void Solve(State& st) const {
     VecP rhs(params_);
-    Information(st, st.load, &st.system, &rhs);
+    Information(st, st.load, st.force_var, st.torque_var, &st.system, &rhs);
     st.system = prior_std_.asDiagonal() * st.system * prior_std_.asDiagonal();
     st.eigen.compute(st.system);
     const auto& lambda = st.eigen.eigenvalues();
@@ -271,13 +222,15 @@ class RecursiveLsEstimator final : public PayloadEstimator {
     st.load.Subtract(candidate);
     MatP info;
     VecP rhs;
-    Information(st, st.load, &info, &rhs);
+    Information(st, st.load, st.force_var, st.torque_var, &info, &rhs);
     const VecP old_theta = SolveRegularised(info, rhs);
     const double share = 0.5 * std::min<double>(params_, 6 * st.load.count);
-    st.pooled_force_rss += st.load.ForceRss(old_theta);
-    st.pooled_torque_rss += st.load.TorqueRss(old_theta);
-    st.pooled_force_dof += std::max(0.0, 3 * st.load.count - share);
-    st.pooled_torque_dof += std::max(0.0, 3 * st.load.count - share);
+    const double force_rss = st.load.ForceRss(old_theta), torque_rss = st.load.TorqueRss(old_theta);
+    const double dof = std::max(0.0, 3 * st.load.count - share);
+    st.pooled_force_rss += force_rss;
+    st.pooled_torque_rss += torque_rss;
+    st.pooled_force_dof += dof;
+    st.pooled_torque_dof += dof;
     st.kept_info.setZero(params_, params_);
     st.kept_rhs.setZero(params_);
     const int l = load_params_, b = params_ - load_params_;

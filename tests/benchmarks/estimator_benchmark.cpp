@@ -1,6 +1,7 @@
-// Estimator speed: a static_wrench update, and a ceres_inertial solve over a 200-sample window
-// (every Update with solve_rate 0 is one solve once the window is full). Targets: ≤ 1 µs and
-// ≤ 0.5 ms (medians; run with --benchmark_repetitions=5).
+// Estimator speed: a static_wrench update, a ceres_inertial solve over a 200-sample window
+// (every Update with solve_rate 0 is one solve once the window is full), and one update of the
+// linear estimators (recursive_ls, kalman) for mass and first moment, with the bias, and with the
+// inertia too. Medians and spread: run with --benchmark_repetitions=5 (docs/estimators.md).
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -69,6 +70,27 @@ void BM_CeresInertialSolve200(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_CeresInertialSolve200)->Unit(benchmark::kMicrosecond);
+
+// One update of a linear estimator, after 1000 samples, on the shaking wrist.
+void BM_LinearUpdate(benchmark::State& state, const std::string& type, const std::string& yaml) {
+  const auto estimator = Build(type, yaml);
+  const auto samples = ShakingSamples(3000);
+  auto st = estimator->AllocateState(RunContext{});
+  std::size_t k = 0;
+  for (; k < 1000; ++k) estimator->Update(EstimatorInput{samples[k], nullptr}, *st);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(estimator->Update(EstimatorInput{samples[k], nullptr}, *st));
+    k = k + 1 < samples.size() ? k + 1 : 1000;
+  }
+}
+BENCHMARK_CAPTURE(BM_LinearUpdate, recursive_ls_mass_com, "recursive_ls", "{tool: {source: none}}");
+BENCHMARK_CAPTURE(BM_LinearUpdate, recursive_ls_bias, "recursive_ls", "{estimate_bias: true, tool: {source: none}}");
+BENCHMARK_CAPTURE(BM_LinearUpdate, recursive_ls_full, "recursive_ls",
+                  "{estimate_bias: true, estimate_inertia: true, tool: {source: none}}");
+BENCHMARK_CAPTURE(BM_LinearUpdate, kalman_mass_com, "kalman", "{tool: {source: none}}");
+BENCHMARK_CAPTURE(BM_LinearUpdate, kalman_bias, "kalman", "{estimate_bias: true, tool: {source: none}}");
+BENCHMARK_CAPTURE(BM_LinearUpdate, kalman_full, "kalman",
+                  "{estimate_bias: true, estimate_inertia: true, tool: {source: none}}");
 
 }  // namespace
 }  // namespace counterpoise

@@ -149,7 +149,7 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
       counter.Stop();
       if (count) {
         estimator_allocations += counter.count();
-        if (counter.count() > 0) unexpected += "\n  tick " + std::to_string(k) + ", static_wrench: " + Sizes(counter);
+        if (counter.count() > 0) unexpected += "\n  tick " + std::to_string(k) + ", estimator: " + Sizes(counter);
       }
     }
     {
@@ -169,7 +169,7 @@ void CheckTick(const std::string& resolver, const std::vector<std::string>& more
     EXPECT_GT(valid[w], 50) << "the object in hand " << w << " was never estimated: the augmentation path went untested";
   }
   EXPECT_EQ(host_allocations, 0) << resolver << ": the host's sensing allocated" << unexpected;
-  EXPECT_EQ(estimator_allocations, 0) << resolver << ": static_wrench allocated" << unexpected;
+  EXPECT_EQ(estimator_allocations, 0) << resolver << ": the estimator allocated" << unexpected;
   EXPECT_EQ(controller_allocations, 0) << resolver << ": com_zmp allocated over " << ticks
                                        << " ticks; allocation sizes [bytes] per tick:" << unexpected;
 }
@@ -204,3 +204,14 @@ TEST(Allocation, MecomTickWithCartesianArmsAllocatesNothing) {
 
 }  // namespace
 }  // namespace counterpoise
+
+// The linear estimators' information-form and Kalman updates live in fixed-capacity storage.
+TEST(Allocation, RecursiveLsTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"estimator.type=recursive_ls"});
+}
+
+TEST(Allocation, KalmanTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"estimator.type=kalman"});
+}

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 #include "core/framework/registry.h"
 #include "test_util.h"
@@ -57,6 +58,31 @@ TEST(EstimatorConformance, EveryEstimatorMeetsTheScenarioTargets) {
     const Row& unload = table.at({"unload", name});
     EXPECT_LE(unload.converge_s, 0.2) << "within 0.02 kg of zero " << unload.converge_s << " s after the unload";
     EXPECT_TRUE(std::isfinite(table.at({"fast_shaking", name}).mass_kg)) << "fast shaking scored";
+  }
+  // The recordings made from first principles (docs/estimators.md): every estimator with an
+  // estimate_bias key, run with it on, gets the mass within 0.5 % and the observed CoM axes within
+  // 2 mm. Known misses, each explained in docs/estimators.md ("Conformance"), are printed, not
+  // checked.
+  const std::set<std::pair<std::string, std::string>> known_misses = {
+      {"poses_1kHz_bias", "ceres_inertial"}, {"poses_1kHz_drift", "ceres_inertial"},
+      {"poses_1kHz_drift", "recursive_ls"},  {"poses_1Hz_bias", "kalman"},
+      {"poses_1Hz_drift", "kalman"}};
+  for (const auto& entry : GetRegistry<PayloadEstimator>().entries()) {
+    if (entry.origin != "built-in") continue;
+    bool has_bias = false;
+    for (const auto& k : entry.list_keys()) has_bias |= k.key == "estimate_bias";
+    if (!has_bias) continue;
+    SCOPED_TRACE("estimator " + entry.name);
+    for (const char* recording : {"poses_1Hz_bias", "poses_1kHz_bias", "poses_1Hz_drift", "poses_1kHz_drift"}) {
+      const Row& r = table.at({recording, entry.name});
+      if (known_misses.count({recording, entry.name})) {
+        std::cout << "known miss: " << recording << ", " << entry.name << ": mass " << r.mass_pct << " %, CoM "
+                  << r.com_mm << " mm\n";
+        continue;
+      }
+      EXPECT_LE(r.mass_pct, 0.5) << recording << ": mass error " << r.mass_pct << " % > 0.5 %";
+      EXPECT_LE(r.com_mm, 2.0) << recording << ": observed CoM error " << r.com_mm << " mm > 2 mm";
+    }
   }
   // The motion-aware fit must also hold up while the wrist shakes.
   const Row& shaking = table.at({"fast_shaking", "ceres_inertial"});

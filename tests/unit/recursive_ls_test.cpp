@@ -78,9 +78,12 @@ RigidBodyInertia Load(double mass, const Eigen::Vector3d& com) {
   return body;
 }
 
-std::unique_ptr<PayloadEstimator> Build(const std::string& yaml) {
-  const auto& entry = GetRegistry<PayloadEstimator>().Get("recursive_ls");
-  const std::any config = entry.read_config(ConfigSource("<test>"), YAML::Load(yaml), "estimator.recursive_ls");
+// The linear estimators share these tests; `kalman` has no linear drift (its bias is a random walk).
+class LinearEstimator : public ::testing::TestWithParam<std::string> {};
+
+std::unique_ptr<PayloadEstimator> Build(const std::string& type, const std::string& yaml) {
+  const auto& entry = GetRegistry<PayloadEstimator>().Get(type);
+  const std::any config = entry.read_config(ConfigSource("<test>"), YAML::Load(yaml), "estimator." + type);
   return CreateComponent(entry, config, BuildContext{});
 }
 
@@ -112,9 +115,10 @@ const RigidBodyInertia kLoad = Load(1.166, Eigen::Vector3d(0.01, -0.02, 0.08));
 
 // Tens of static poses one second apart, with an unknown bias of 5–20 N and 0.2–1 N·m: at 1 kHz
 // and with one sample a pose (1 Hz), constant bias and a bias drifting over the first half.
-TEST(RecursiveLs, StaticPosesWithAnUnknownBias) {
-  const auto constant = Build("{estimate_bias: true, tool: {source: none}}");
-  const auto linear = Build("{estimate_bias: true, bias_drift: linear, tool: {source: none}}");
+TEST_P(LinearEstimator, StaticPosesWithAnUnknownBias) {
+  const auto constant = Build(GetParam(), "{estimate_bias: true, tool: {source: none}}");
+  const auto linear = Build(GetParam(), GetParam() == "recursive_ls" ? "{estimate_bias: true, bias_drift: linear, tool: {source: none}}"
+                                                        : "{estimate_bias: true, tool: {source: none}}");
   for (const double rate : {1.0, 1000.0}) {
     for (const double drift : {0.0, 0.004}) {
       SCOPED_TRACE("rate " + std::to_string(rate) + " Hz, drift " + std::to_string(drift));
@@ -137,8 +141,8 @@ TEST(RecursiveLs, StaticPosesWithAnUnknownBias) {
 
 // A sensor three times noisier than the config says, and quantised (0.1 N, 0.005 N·m steps):
 // the noise level is estimated, so it neither restarts nor loses accuracy.
-TEST(RecursiveLs, EstimatesTheNoiseLevel) {
-  const auto estimator = Build("{estimate_bias: true, tool: {source: none}}");
+TEST_P(LinearEstimator, EstimatesTheNoiseLevel) {
+  const auto estimator = Build(GetParam(), "{estimate_bias: true, tool: {source: none}}");
   StaticPoseLogSpec spec = Spec(1000);
   spec.force_sigma = 0.3;
   spec.torque_sigma = 0.015;
@@ -157,8 +161,8 @@ TEST(RecursiveLs, EstimatesTheNoiseLevel) {
 
 // A step of 2 kg after 20 poses: detected, and the bias carried over, so the new mass is known
 // within 1 % in 0.2 s though the new load is seen in one pose only.
-TEST(RecursiveLs, AStepOfLoadKeepsTheBias) {
-  const auto estimator = Build("{estimate_bias: true, tool: {source: none}}");
+TEST_P(LinearEstimator, AStepOfLoadKeepsTheBias) {
+  const auto estimator = Build(GetParam(), "{estimate_bias: true, tool: {source: none}}");
   const double step = 20.5;
   const auto samples = MakeStaticPoseLog(Spec(1000), [&](double t) {
     return t < step ? kLoad : Load(kLoad.mass + 2.0, Eigen::Vector3d(0.0, 0.01, 0.05));
@@ -176,8 +180,8 @@ TEST(RecursiveLs, AStepOfLoadKeepsTheBias) {
 
 // A still hand with no bias fitted: mass and the CoM perpendicular to gravity from one pose; the
 // CoM along gravity is not observed (its posterior std stays the prior's).
-TEST(RecursiveLs, OnePoseObservesOnlyTheCoMAcrossGravity) {
-  const auto estimator = Build("{tool: {source: none}}");
+TEST_P(LinearEstimator, OnePoseObservesOnlyTheCoMAcrossGravity) {
+  const auto estimator = Build(GetParam(), "{tool: {source: none}}");
   StaticPoseLogSpec spec = Spec(1000);
   spec.poses = 1;
   spec.force_bias.setZero();
@@ -193,6 +197,8 @@ TEST(RecursiveLs, OnePoseObservesOnlyTheCoMAcrossGravity) {
   d -= down * down.dot(d);
   EXPECT_LE(d.norm(), 0.002) << "CoM across gravity off by " << d.norm();
 }
+
+INSTANTIATE_TEST_SUITE_P(Builtins, LinearEstimator, ::testing::Values("recursive_ls", "kalman"));
 
 }  // namespace
 }  // namespace counterpoise
