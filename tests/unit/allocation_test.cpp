@@ -202,9 +202,6 @@ TEST(Allocation, MecomTickWithCartesianArmsAllocatesNothing) {
   CheckTick("mecom", {"plant.simbody_humanoid.model=" + jvrc1, "controller.com_zmp.cartesian_arms=[left_arm]"});
 }
 
-}  // namespace
-}  // namespace counterpoise
-
 // The linear estimators' information-form and Kalman updates live in fixed-capacity storage.
 TEST(Allocation, RecursiveLsTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
@@ -215,3 +212,7 @@ TEST(Allocation, KalmanTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("mecom", {"estimator.type=kalman"});
 }
+
+}  // namespace
+}  // namespace counterpoise
+

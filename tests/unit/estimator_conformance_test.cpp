@@ -84,10 +84,12 @@ TEST(EstimatorConformance, EveryEstimatorMeetsTheScenarioTargets) {
       EXPECT_LE(r.com_mm, 2.0) << recording << ": observed CoM error " << r.com_mm << " mm > 2 mm";
     }
   }
-  // The motion-aware fit must also hold up while the wrist shakes.
-  const Row& shaking = table.at({"fast_shaking", "ceres_inertial"});
-  EXPECT_LE(shaking.mass_pct, 2.0) << "fast shaking: mass error " << shaking.mass_pct << " % > 2 %";
-  EXPECT_LE(shaking.com_mm, 10.0) << "fast shaking: CoM error " << shaking.com_mm << " mm > 10 mm";
+  // The motion-aware fits must also hold up while the wrist shakes.
+  for (const char* name : {"ceres_inertial", "recursive_ls"}) {
+    const Row& shaking = table.at({"fast_shaking", name});
+    EXPECT_LE(shaking.mass_pct, 2.0) << name << ", fast shaking: mass error " << shaking.mass_pct << " % > 2 %";
+    EXPECT_LE(shaking.com_mm, 10.0) << name << ", fast shaking: CoM error " << shaking.com_mm << " mm > 10 mm";
+  }
 }
 
 }  // namespace
