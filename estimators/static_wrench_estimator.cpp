@@ -17,6 +17,7 @@ struct StaticWrenchConfig {
   bool use_acceleration = true;
   Eigen::Vector3d com_prior = Eigen::Vector3d::Zero();
   double min_mass = 0.05;
+  std::string mass_form = "unsigned";
   ToolConfig tool;
 
   template <class A>
@@ -29,6 +30,10 @@ struct StaticWrenchConfig {
       Doc("CoM assumed where a static pose cannot see it: its component along gravity is taken "
           "from here [m, sensor frame]"));
     a("min_mass", min_mass, Doc("below this mass the CoM is not computed (reported as the prior) [kg]").Min(0));
+    a("mass_form", mass_form,
+      Doc("eq. 6 as the paper has it, unsigned: m = |f| / |g − a| (an empty hand reads the noise's "
+          "magnitude); or signed: the projection m = fᵀ(g − a) / |g − a|², zero-mean on an empty hand")
+          .OneOf({"unsigned", "signed"}));
     a("tool", tool, Doc("the known hand and basket beyond the sensor"));
   }
 };
@@ -38,7 +43,7 @@ class StaticWrenchEstimator final : public PayloadEstimator {
   using Config = StaticWrenchConfig;
 
   StaticWrenchEstimator(const Config& config, const BuildContext& context)
-      : config_(config), tools_(ResolveTools(config.tool, context.plant)) {}
+      : config_(config), tools_(ResolveTools(config.tool, context.plant)), mass_form_signed_(config.mass_form == "signed") {}
 
   struct State : ComponentState {
     std::vector<Eigen::Matrix<double, 9, 1>> ring;  // wrench (6) and total acceleration (3)
@@ -84,7 +89,8 @@ class StaticWrenchEstimator final : public PayloadEstimator {
     mean_wrench.force = mean.head<3>();
     mean_wrench.torque = mean.segment<3>(3);
     const Eigen::Vector3d total = mean.tail<3>();
-    e.mass = CalcStaticMass(mean_wrench.force, total);
+    e.mass = mass_form_signed_ ? std::max(0.0, CalcSignedStaticMass(mean_wrench.force, total))
+                               : CalcStaticMass(mean_wrench.force, total);
     const Eigen::Vector3d down = total.normalized();
     if (e.mass >= config_.min_mass) {
       // Eq. 7 gives the part perpendicular to the force; the part along it comes from the prior.
@@ -105,6 +111,7 @@ class StaticWrenchEstimator final : public PayloadEstimator {
  private:
   Config config_;
   std::vector<RigidBodyInertia> tools_;  // one per wrist sensor
+  bool mass_form_signed_;
 };
 
 COUNTERPOISE_REGISTER_ESTIMATOR(StaticWrenchEstimator, "static_wrench",

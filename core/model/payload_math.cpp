@@ -25,6 +25,12 @@ double CalcStaticMass(const Eigen::Vector3d& force, const Eigen::Vector3d& total
   return std::sqrt(force.squaredNorm() / a2);
 }
 
+double CalcSignedStaticMass(const Eigen::Vector3d& force, const Eigen::Vector3d& total_acceleration) {
+  const double a2 = total_acceleration.squaredNorm();
+  if (a2 <= 0) return 0.0;
+  return force.dot(total_acceleration) / a2;
+}
+
 Eigen::Vector3d CalcStaticCom(const Wrench& wrench) {
   const double f2 = wrench.force.squaredNorm();
   if (f2 <= 0) return Eigen::Vector3d::Zero();

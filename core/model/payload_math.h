@@ -22,6 +22,11 @@ namespace counterpoise {
 /// (gravity and motion: g − a for an object on the sensor). Zero when |a_total| is zero.
 double CalcStaticMass(const Eigen::Vector3d& force, const Eigen::Vector3d& total_acceleration);
 
+/// Eq. 6 signed: the projection of the force onto the total acceleration, m = fᵀa_total / |a_total|²
+/// (the least-squares mass of one sample). Zero-mean, not positive, on an empty hand; zero when
+/// |a_total| is zero.
+double CalcSignedStaticMass(const Eigen::Vector3d& force, const Eigen::Vector3d& total_acceleration);
+
 /// Eq. 7 of the paper: r = (f × n) / (fᵀf) — the part of the CoM perpendicular to the force (the
 /// only part one static pose observes). Zero when f is zero.
 Eigen::Vector3d CalcStaticCom(const Wrench& wrench);

@@ -55,13 +55,33 @@ TEST(PayloadMath, StaticMassAndComRecoverAHangingBody) {
     const Eigen::Vector3d g = RandomSample(rng).gravity;
     const Wrench w = CalcStaticBodyWrench(b, g);
     EXPECT_NEAR(CalcStaticMass(w.force, g), b.mass, 1e-12);
+    EXPECT_NEAR(CalcSignedStaticMass(w.force, g), b.mass, 1e-12);
     // Eq. 7 is the CoM's part perpendicular to gravity.
     const Eigen::Vector3d down = g.normalized();
     const Eigen::Vector3d perpendicular = b.com - down * down.dot(b.com);
     EXPECT_TRUE(Near(CalcStaticCom(w), perpendicular, 1e-12));
   }
   EXPECT_EQ(CalcStaticMass(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()), 0.0);
+  EXPECT_EQ(CalcSignedStaticMass(Eigen::Vector3d(1, 0, 0), Eigen::Vector3d::Zero()), 0.0);
   EXPECT_TRUE(Near(CalcStaticCom(Wrench{}), Eigen::Vector3d::Zero(), 0.0));
+}
+
+// On an empty hand, eq. 6 as the paper has it reads the noise's magnitude: over 10 000 samples of
+// σ = 0.1 N noise its mean is 0.1·E|χ₃|/9.81 ≈ 16 g, always positive; the signed form's mean is
+// zero within its standard error, 0.1/9.81/√10 000 ≈ 0.1 g (bound: 5 of them).
+TEST(PayloadMath, SignedEq6IsZeroMeanOnAnEmptyHand) {
+  std::mt19937_64 rng(4);
+  std::normal_distribution<double> noise(0.0, 0.1);
+  const Eigen::Vector3d g(0.3, -0.2, -9.8);
+  double unsigned_sum = 0, signed_sum = 0;
+  const int n = 10000;
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d f(noise(rng), noise(rng), noise(rng));
+    unsigned_sum += CalcStaticMass(f, g);
+    signed_sum += CalcSignedStaticMass(f, g);
+  }
+  EXPECT_GT(unsigned_sum / n, 0.012) << "unsigned mean " << unsigned_sum / n << " kg";
+  EXPECT_LE(std::abs(signed_sum / n), 5 * 0.1 / g.norm() / std::sqrt(n)) << "signed mean " << signed_sum / n << " kg";
 }
 
 TEST(PayloadMath, NewtonEulerModelMatchesTheBodyWrenchAndItsJacobianFiniteDifferences) {
