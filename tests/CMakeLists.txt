@@ -57,6 +57,10 @@ add_executable(counterpoise_tests
 )
 target_compile_options(counterpoise_tests PRIVATE ${COUNTERPOISE_WARNINGS})
 target_include_directories(counterpoise_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support ${CMAKE_CURRENT_SOURCE_DIR}/fuzz)
+# Each build tree keeps its tests' folders to itself (::testing::TempDir() reads TEST_TMPDIR), so two
+# checkouts testing at once never share a run folder.
+set(COUNTERPOISE_TEST_TMPDIR "${PROJECT_BINARY_DIR}/test_tmp/")
+file(MAKE_DIRECTORY "${COUNTERPOISE_TEST_TMPDIR}")
 target_compile_definitions(counterpoise_tests PRIVATE
   COUNTERPOISE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COUNTERPOISE_TEST_PLUGIN_DIR="${PROJECT_BINARY_DIR}/test_plugins"
@@ -71,7 +75,7 @@ add_dependencies(counterpoise_tests counterpoise_cli not_a_plugin ${COUNTERPOISE
 gtest_discover_tests(counterpoise_tests
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600)
+  PROPERTIES ENVIRONMENT "TEST_TMPDIR=${COUNTERPOISE_TEST_TMPDIR}" TIMEOUT 600)
 
 # Sweeps run the command line in many processes; their own executable keeps them apart from the
 # in-process suites.
@@ -88,7 +92,7 @@ add_dependencies(counterpoise_sweep_tests counterpoise_cli crashing_plugin)
 gtest_discover_tests(counterpoise_sweep_tests
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 300)
+  PROPERTIES ENVIRONMENT "TEST_TMPDIR=${COUNTERPOISE_TEST_TMPDIR}" TIMEOUT 300)
 # docs/sweeps.md's sbatch script on a single-node Slurm started for the test; skipped (exit 77,
 # with the reason) where Slurm cannot be started.
 add_test(NAME SweepSlurm.JobArrayMergedEqualsLocalSweep
@@ -108,7 +112,7 @@ add_dependencies(counterpoise_golden_tests counterpoise_cli)
 gtest_discover_tests(counterpoise_golden_tests
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 LABELS golden)
+  PROPERTIES ENVIRONMENT "TEST_TMPDIR=${COUNTERPOISE_TEST_TMPDIR}" TIMEOUT 900 LABELS golden)
 
 # Its own executable: it replaces malloc for the whole process to count allocations
 # (support/allocation_counter.h).
@@ -120,7 +124,7 @@ target_link_libraries(counterpoise_allocation_tests PRIVATE counterpoise::experi
 gtest_discover_tests(counterpoise_allocation_tests
   WORKING_DIRECTORY ${PROJECT_BINARY_DIR}
   DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600)
+  PROPERTIES ENVIRONMENT "TEST_TMPDIR=${COUNTERPOISE_TEST_TMPDIR}" TIMEOUT 600)
 
 add_subdirectory(benchmarks)
 
