@@ -120,4 +120,26 @@ void ResultFolder::Commit(const std::string& name) const {
   if (ec) throw RunError((dir_ / name).string() + ": cannot be renamed into place: " + ec.message());
 }
 
+std::vector<std::string> ResultFolder::CommitPartial() const {
+  std::map<std::string, std::filesystem::path> streamed;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    streamed.swap(streamed_);
+  }
+  std::vector<std::string> kept;
+  for (const auto& [name, tmp] : streamed) {
+    std::error_code ec;
+    if (!std::filesystem::exists(tmp, ec)) continue;
+    SyncFile(tmp);
+    std::filesystem::rename(tmp, dir_ / PartialName(name), ec);
+    if (!ec) kept.push_back(PartialName(name));
+  }
+  return kept;
+}
+
+std::string PartialName(const std::string& name) {
+  const std::filesystem::path path(name);
+  return (path.parent_path() / (path.stem().string() + ".partial" + path.extension().string())).string();
+}
+
 }  // namespace counterpoise

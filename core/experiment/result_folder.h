@@ -5,6 +5,7 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
 
 namespace counterpoise {
 
@@ -25,6 +26,11 @@ class ResultFolder {
   std::filesystem::path TemporaryPath(const std::string& name) const;
   void Commit(const std::string& name) const;
 
+  /// After a failure: every streamed file not yet committed is renamed to its partial name
+  /// (PartialName: `trace.csv` -> `trace.partial.csv`), so what a run wrote before it failed is
+  /// kept and never mistaken for a whole result. Returns the partial names, sorted.
+  std::vector<std::string> CommitPartial() const;
+
  private:
   std::filesystem::path dir_;
   mutable std::mutex mutex_;
@@ -37,6 +43,9 @@ class ResultFolder {
 /// of a sweep) can replace one file at the same time, the last rename winning with a whole file.
 /// It ends in ".tmp", which is what the cleanups of half-written files look for.
 std::filesystem::path TemporaryPathFor(const std::filesystem::path& path);
+
+/// The name a streamed file keeps when its run failed: `.partial` before the extension.
+std::string PartialName(const std::string& name);
 
 /// This machine's name ('/' replaced by '_'), or "unknown-host".
 std::string HostName();

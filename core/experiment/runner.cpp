@@ -392,7 +392,10 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
   } catch (const std::exception& e) {
     summary.status = "failed";
     summary.message = e.what();
-    // Half-written streams must not survive next to a manifest that says what happened.
+    // What the run streamed before it failed is kept under partial names (trace.partial.csv):
+    // the trace up to the failure is what explains it. Any other temporary is half a file.
+    const std::vector<std::string> partial = folder.CommitPartial();
+    if (!partial.empty()) manifest.json()["partial_files"] = partial;
     std::error_code ec;
     for (const auto& item : std::filesystem::directory_iterator(folder.dir(), ec)) {
       if (item.path().extension() == ".tmp") std::filesystem::remove(item.path(), ec);

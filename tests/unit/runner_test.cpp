@@ -163,7 +163,11 @@ TEST(Runner, AFailedRunSaysSoAndLeavesNoResultThatLooksValid) {
   EXPECT_THAT(manifest["error"].get<std::string>(), HasSubstr("controller lost its mind"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out/metrics.json"));
   EXPECT_FALSE(std::filesystem::exists(dir / "out/trace.csv"));
-  EXPECT_THAT(testing::TemporariesOf(dir / "out", "trace.csv"), IsEmpty()) << "half-written streams are removed";
+  EXPECT_THAT(testing::TemporariesOf(dir / "out", "trace.csv"), IsEmpty()) << "no temporary is left behind";
+  // What was streamed before the failure is kept, under a name no reader takes for a result.
+  ASSERT_TRUE(std::filesystem::exists(dir / "out/trace.partial.csv"));
+  EXPECT_EQ(testing::ReadText(dir / "out/trace.partial.csv").rfind("t,", 0), 0u) << "the trace's header";
+  EXPECT_THAT(manifest["partial_files"], ::testing::Contains("trace.partial.csv"));
   EXPECT_TRUE(std::filesystem::exists(dir / "out/config.resolved.yaml"));
 }
 
