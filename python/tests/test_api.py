@@ -117,6 +117,9 @@ def test_an_exception_in_update_fails_the_run_naming_file_and_line(tmp_path):
     manifest = json.loads((tmp_path / "run" / "manifest.json").read_text())
     assert manifest["status"] == "failed"
     assert (tmp_path / "run" / "config.resolved.yaml").is_file()
+    # Nothing written before the failure is lost: the trace so far is kept under its partial name.
+    assert "trace.partial.csv" in manifest["partial_files"]
+    assert (tmp_path / "run" / "trace.partial.csv").read_text().startswith("t,")
     with pytest.raises(counterpoise.InputError, match="expected a complete run, found status 'failed'"):
         counterpoise.load(tmp_path / "run")
     # Replaying a log through it fails the same way.
