@@ -8,8 +8,7 @@ set_target_properties(counterpoise_cvode PROPERTIES
 target_include_directories(counterpoise_cvode PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>)
 target_compile_options(counterpoise_cvode PRIVATE ${COUNTERPOISE_WARNINGS})
 target_link_libraries(counterpoise_cvode PRIVATE
-  SUNDIALS::cvode_static SUNDIALS::sunlinsoldense_static SUNDIALS::sunmatrixdense_static
-  SUNDIALS::nvecserial_static)
+  SUNDIALS::cvode_static SUNDIALS::sunmatrixdense_static SUNDIALS::nvecserial_static Eigen3::Eigen)
 target_link_options(counterpoise_cvode PRIVATE "LINKER:--exclude-libs,ALL")
 # A private runtime dependency of the plants, installed beside the framework libraries.
 install(TARGETS counterpoise_cvode LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -5,14 +5,68 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_version.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/LU>
 
 #include <algorithm>
 #include <stdexcept>
 #include <vector>
 
 namespace counterpoise {
+namespace {
+
+// The Newton matrix's dense LU (partial pivoting, as SUNDIALS' dense solver) by Eigen, whose
+// blocked, vectorised kernels factor and back-substitute the matrices of a humanoid (80-odd
+// unknowns) several times faster than SUNDIALS' plain loops (docs/performance.md).
+struct EigenLu {
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+};
+
+SUNLinearSolver_Type LuType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID LuId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int LuInitialize(SUNLinearSolver) { return SUNLS_SUCCESS; }
+
+int LuSetup(SUNLinearSolver solver, SUNMatrix a) {
+  auto* content = static_cast<EigenLu*>(solver->content);
+  const sunindextype n = SUNDenseMatrix_Rows(a);
+  content->lu.compute(Eigen::Map<const Eigen::MatrixXd>(SUNDenseMatrix_Data(a), n, n));
+  // A zero pivot, as SUNDIALS' dense solver reports it: recoverable, CVODE retries with a
+  // smaller step.
+  if (!(content->lu.matrixLU().diagonal().cwiseAbs().minCoeff() > 0)) return SUNLS_LUFACT_FAIL;
+  return SUNLS_SUCCESS;
+}
+
+int LuSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+  auto* content = static_cast<EigenLu*>(solver->content);
+  const sunindextype n = N_VGetLength(b);
+  Eigen::Map<Eigen::VectorXd>(N_VGetArrayPointer(x), n) =
+      content->lu.solve(Eigen::Map<const Eigen::VectorXd>(N_VGetArrayPointer(b), n));
+  return SUNLS_SUCCESS;
+}
+
+int LuFree(SUNLinearSolver solver) {
+  if (solver == nullptr) return SUNLS_SUCCESS;
+  delete static_cast<EigenLu*>(solver->content);
+  solver->content = nullptr;
+  SUNLinSolFreeEmpty(solver);
+  return SUNLS_SUCCESS;
+}
+
+SUNLinearSolver NewEigenLu(int size, SUNContext context) {
+  SUNLinearSolver solver = SUNLinSolNewEmpty(context);
+  if (solver == nullptr) return nullptr;
+  solver->ops->gettype = LuType;
+  solver->ops->getid = LuId;
+  solver->ops->initialize = LuInitialize;
+  solver->ops->setup = LuSetup;
+  solver->ops->solve = LuSolve;
+  solver->ops->free = LuFree;
+  solver->content = new EigenLu{Eigen::PartialPivLU<Eigen::MatrixXd>(size)};
+  return solver;
+}
+
+}  // namespace
 
 struct CvodeSolver::Impl {
   int size = 0;
@@ -88,7 +142,7 @@ CvodeSolver::CvodeSolver(int size, double t0, const double* y0, Rhs rhs, const O
     m.Check(flag, "CVodeSVtolerances");
   }
   m.matrix = SUNDenseMatrix(size, size, m.context);
-  m.linear_solver = SUNLinSol_Dense(m.y, m.matrix, m.context);
+  m.linear_solver = NewEigenLu(size, m.context);
   if (m.matrix == nullptr || m.linear_solver == nullptr) {
     throw std::runtime_error("CVODE dense linear solver could not be created");
   }
@@ -96,6 +150,15 @@ CvodeSolver::CvodeSolver(int size, double t0, const double* y0, Rhs rhs, const O
   m.Check(CVodeSetMaxNumSteps(m.memory, options.max_steps), "CVodeSetMaxNumSteps");
   m.Check(CVodeSetMaxOrd(m.memory, options.max_order), "CVodeSetMaxOrd");
   if (options.max_step > 0) m.Check(CVodeSetMaxStep(m.memory, options.max_step), "CVodeSetMaxStep");
+  if (options.jacobian_interval > 0) {
+    m.Check(CVodeSetJacEvalFrequency(m.memory, options.jacobian_interval), "CVodeSetJacEvalFrequency");
+  }
+  if (options.setup_interval > 0) {
+    m.Check(CVodeSetLSetupFrequency(m.memory, options.setup_interval), "CVodeSetLSetupFrequency");
+  }
+  if (options.setup_gamma_change > 0) {
+    m.Check(CVodeSetDeltaGammaMaxLSetup(m.memory, options.setup_gamma_change), "CVodeSetDeltaGammaMaxLSetup");
+  }
   if (m.projection) m.Check(CVodeSetProjFn(m.memory, &Impl::Project), "CVodeSetProjFn");
 }
 

@@ -14,7 +14,7 @@
 
 namespace counterpoise {
 
-/// Variable-order BDF with Newton iteration and a dense direct linear solver.
+/// Variable-order BDF with Newton iteration and a dense direct linear solver (Eigen's LU).
 class COUNTERPOISE_CVODE_API CvodeSolver {
  public:
   /// dy/dt = f(t, y). Return false for an unrecoverable failure of the right-hand side.
@@ -30,6 +30,12 @@ class COUNTERPOISE_CVODE_API CvodeSolver {
     double max_step = 0.0;  ///< 0: no limit
     long max_steps = 500;   ///< internal steps allowed per StepTo call
     int max_order = 5;
+    /// Steps between Jacobian evaluations (CVODE's msbj) and between Newton-matrix setups
+    /// (msbp); CVODE also refreshes both when Newton fails to converge. 0: CVODE's default.
+    long jacobian_interval = 0;
+    int setup_interval = 0;
+    /// Relative change of gamma = h * beta that triggers a new Newton matrix; 0: CVODE's default (0.3).
+    double setup_gamma_change = 0.0;
   };
 
   CvodeSolver(int size, double t0, const double* y0, Rhs rhs, const Options& options,

@@ -196,7 +196,9 @@ void HumanoidSimulation::AppendTrace(std::vector<double>* row) {
                            feet[1].x(), feet[1].y(), fz, static_cast<double>(touching),
                            static_cast<double>(stepper_->steps()),
                            static_cast<double>(stepper_->rhs_evaluations()),
-                           static_cast<double>(stepper_->recoveries())});
+                           static_cast<double>(stepper_->recoveries()),
+                           static_cast<double>(stepper_->jacobian_evaluations()),
+                           static_cast<double>(stepper_->restarts())});
   for (std::size_t h = 1; h < truth.hands.size(); ++h) {
     const HandTruth& held = truth.hands[h];
     row->insert(row->end(), {held.payload_mass, held.payload_com.x(), held.payload_com.y(), held.payload_com.z(),

@@ -55,6 +55,7 @@ class SimbodyStepper final : public TimeStepper {
           throw IntegratorFailure(integrator_->getTime(), AtTime(integrator_->getTime(), e.what()));
         }
         ++recoveries_;
+        ++restarts_;
         // A copy: initialize() takes the state it restarts from by reference to its own.
         const SimTK::State last_good = integrator_->getState();
         integrator_->initialize(last_good);
@@ -62,7 +63,10 @@ class SimbodyStepper final : public TimeStepper {
     }
   }
 
-  void Restart(SimTK::Stage changed) override { integrator_->reinitialize(changed, false); }
+  void Restart(SimTK::Stage changed) override {
+    integrator_->reinitialize(changed, false);
+    ++restarts_;
+  }
 
   long steps() const override { return integrator_->getNumStepsTaken(); }
   long rhs_evaluations() const override { return integrator_->getNumRealizations(); }
@@ -95,6 +99,15 @@ class CvodeStepper final : public TimeStepper {
     options.absolute_tolerances = AbsoluteTolerances(o.accuracy);
     options.max_step = o.max_step;
     if (o.max_steps > 0) options.max_steps = o.max_steps;
+    // The Newton matrix I - gamma J changes with the posture and the contact set, slowly against a
+    // step that a control tick bounds, and Newton's iterations only need it near: CVODE forms it
+    // anew when an iteration fails to converge (with a fresh Jacobian if the one it has is old), at
+    // a restart, and at these backstops. CVODE's defaults (a Jacobian every 51 steps, a matrix every
+    // 20 steps or at a 30 % change of gamma) spent 60 % of the run's right-hand sides on
+    // finite-difference Jacobians and refactored the matrix every 20-odd steps (docs/performance.md).
+    options.jacobian_interval = 10000;
+    options.setup_interval = 1000;
+    options.setup_gamma_change = 0.6;
     solver_ = std::make_unique<CvodeSolver>(
         static_cast<int>(unknowns_.size()), state_.getTime(), y_.data(),
         [this](double t, const double* y, double* ydot) { return Rhs(t, y, ydot); }, options,
@@ -130,10 +143,13 @@ class CvodeStepper final : public TimeStepper {
 
   long steps() const override { return steps_before_ + solver_->steps(); }
   long rhs_evaluations() const override { return rhs_before_ + solver_->rhs_evaluations(); }
+  long jacobian_evaluations() const override { return jacobians_before_ + solver_->jacobian_evaluations(); }
 
  private:
   // CVODE's counters restart with it; the stepper's count the whole run.
   void Reinitialize(double t) {
+    jacobians_before_ += solver_->jacobian_evaluations();
+    ++restarts_;
     steps_before_ += solver_->steps();
     rhs_before_ += solver_->rhs_evaluations();
     solver_->Reinitialize(t, y_.data());
@@ -150,10 +166,21 @@ class CvodeStepper final : public TimeStepper {
       for (int i = 0; i < body.getNumQ(state_); ++i) frozen[q0 + i] = true;
       for (int i = 0; i < body.getNumU(state_); ++i) frozen[u0 + i] = true;
     }
+    std::vector<int> position(state_.getNY(), -1);  // of each entry of Y in y
     for (int i = 0; i < state_.getNY(); ++i) {
-      if (!frozen[i]) unknowns_.push_back(i);
+      if (frozen[i]) continue;
+      position[i] = static_cast<int>(unknowns_.size());
+      unknowns_.push_back(i);
     }
     y_.resize(unknowns_.size());
+    // A mobilizer that uses a quaternion has it in its first four q (Free, Ball, FreeLine,
+    // LineOrientation).
+    has_constraints_ = matter.getNumConstraints() > 0;
+    for (SimTK::MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+      if (!matter.isUsingQuaternion(state_, b)) continue;
+      const int q0 = matter.getMobilizedBody(b).getFirstQIndex(state_);
+      if (position[q0] >= 0) quaternions_.push_back(position[q0]);
+    }
   }
 
   void Gather(const SimTK::Vector& Y, double* y) const {
@@ -178,7 +205,16 @@ class CvodeStepper final : public TimeStepper {
   }
 
   // Constraint and quaternion-norm projection, at the same accuracy as Simbody's integrators use.
+  // Without constraints Simbody's projection only scales each quaternion to unit length: done
+  // here on y directly, that costs no realization.
   bool Project(double t, double* y) {
+    if (!has_constraints_) {
+      for (const int k : quaternions_) {
+        const double norm = std::sqrt(y[k] * y[k] + y[k + 1] * y[k + 1] + y[k + 2] * y[k + 2] + y[k + 3] * y[k + 3]);
+        for (int i = 0; i < 4; ++i) y[k + i] /= norm;
+      }
+      return true;
+    }
     SetState(t, y);
     try {
       system_.project(state_, accuracy_ / 10);
@@ -209,9 +245,11 @@ class CvodeStepper final : public TimeStepper {
   SimTK::State state_;
   double accuracy_;
   std::vector<int> unknowns_;  // indices into Y that CVODE integrates
+  std::vector<int> quaternions_;  // where in y each quaternion of the unknowns starts
+  bool has_constraints_ = false;
   std::vector<double> y_;
   std::unique_ptr<CvodeSolver> solver_;
-  long steps_before_ = 0, rhs_before_ = 0;
+  long steps_before_ = 0, rhs_before_ = 0, jacobians_before_ = 0;
 };
 
 }  // namespace

@@ -57,11 +57,17 @@ class TimeStepper {
   virtual long steps() const = 0;
   /// Right-hand-side evaluations (realizations to Stage::Acceleration by the solver).
   virtual long rhs_evaluations() const = 0;
+  /// Jacobian evaluations (finite differences, each `unknowns` right-hand sides, counted in
+  /// rhs_evaluations() too); 0 for the integrators that do not report them.
+  virtual long jacobian_evaluations() const { return 0; }
   /// Times the solver failed a step and was restarted from its last good state.
   long recoveries() const { return recoveries_; }
+  /// Restarts after a discontinuity (Restart() and recoveries).
+  long restarts() const { return restarts_; }
 
  protected:
   long recoveries_ = 0;
+  long restarts_ = 0;
 };
 
 /// Starts from `initial`, which must be realized to at least Stage::Model.

@@ -22,4 +22,7 @@ find_library(COUNTERPOISE_MUJOCO_LIBRARY mujoco)
 if(COUNTERPOISE_MUJOCO_INCLUDE AND COUNTERPOISE_MUJOCO_LIBRARY)
   counterpoise_benchmark(com_jacobian_benchmark ${COUNTERPOISE_MUJOCO_LIBRARY})
   target_include_directories(com_jacobian_benchmark SYSTEM PRIVATE ${COUNTERPOISE_MUJOCO_INCLUDE})
+  # The plant's real-time factor on Fig. 6 against MuJoCo standing the same robot under the same load.
+  counterpoise_benchmark(mujoco_benchmark yaml-cpp ${COUNTERPOISE_MUJOCO_LIBRARY})
+  target_include_directories(mujoco_benchmark SYSTEM PRIVATE ${COUNTERPOISE_MUJOCO_INCLUDE})
 endif()
