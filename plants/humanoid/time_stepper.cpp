@@ -103,9 +103,11 @@ class CvodeStepper final : public TimeStepper {
     // step that a control tick bounds, and Newton's iterations only need it near: CVODE forms it
     // anew when an iteration fails to converge (with a fresh Jacobian if the one it has is old), at
     // a restart, and at these backstops. CVODE's defaults (a Jacobian every 51 steps, a matrix every
-    // 20 steps or at a 30 % change of gamma) spent 60 % of the run's right-hand sides on
-    // finite-difference Jacobians and refactored the matrix every 20-odd steps (docs/performance.md).
-    options.jacobian_interval = 10000;
+    // 20 steps or at a 30 % change of gamma) spent 57 % of Fig. 6's right-hand sides on
+    // finite-difference Jacobians and refactored the matrix every 20-odd steps. A Jacobian older
+    // than a second of 1 ms steps left the standing solution measurably further from the
+    // steady state (docs/performance.md), so one second is the backstop.
+    options.jacobian_interval = 1000;
     options.setup_interval = 1000;
     options.setup_gamma_change = 0.6;
     solver_ = std::make_unique<CvodeSolver>(
