@@ -213,6 +213,9 @@ class CvodeStepper final : public TimeStepper {
     if (!has_constraints_) {
       for (const int k : quaternions_) {
         const double norm = std::sqrt(y[k] * y[k] + y[k + 1] * y[k + 1] + y[k + 2] * y[k + 2] + y[k + 3] * y[k + 3]);
+        // A quaternion that has lost its length (or become NaN) has no rotation to scale back
+        // to: a failed projection, which CVODE answers by retrying with a smaller step.
+        if (!(norm > 1e-3)) return false;
         for (int i = 0; i < 4; ++i) y[k + i] /= norm;
       }
       return true;
