@@ -1,9 +1,9 @@
 description: >
   The ablation study (docs/ablation.md): estimator x resolver x controller x payload mass x
   scenario, three seeds. Every arm of one seed sees the same sensor noise (each sensor draws from
-  its own named random stream). 432 runs of 10 s simulated: a cluster job (docs/sweeps.md);
+  its own named random stream). 522 runs of 10 s simulated: a cluster job (docs/sweeps.md);
   ablation_quick.yaml is the subset that docs/ablation.md shows.
-  The DCM baseline's rows (docs/dcm.md) add 90 runs.
+  Of them, the DCM baseline's rows (docs/dcm.md) are 90.
 base: standing.yaml
 time_limit: 1800
 grid:

@@ -1,6 +1,6 @@
 description: >
   The ablation study of docs/ablation.md, cut to what one workstation runs in well under an hour:
-  ablation.yaml with one seed and three masses (72 runs of 10 s simulated).
+  ablation.yaml with one seed and three masses (87 runs of 10 s simulated).
 base: standing.yaml
 time_limit: 1800
 grid:
