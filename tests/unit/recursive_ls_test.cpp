@@ -172,8 +172,12 @@ TEST_P(LinearEstimator, AStepOfLoadKeepsTheBias) {
   const Fed r = Feed(*estimator, samples);
   // kalman alarms again shortly after the step (docs/estimators.md, "Known misses"): the new
   // load's first estimate takes the bias at its estimate, uncorrelated with it.
-  if (GetParam() == "recursive_ls") EXPECT_EQ(r.restarts(), 1);
-  if (GetParam() == "kalman") EXPECT_GE(r.restarts(), 1);
+  if (GetParam() == "recursive_ls") {
+    EXPECT_EQ(r.restarts(), 1);
+  }
+  if (GetParam() == "kalman") {
+    EXPECT_GE(r.restarts(), 1);
+  }
   for (std::size_t k = 0; k < samples.size(); ++k) {
     const double t = samples[k].t;
     if (t < step + 0.2 || t >= 21.0) continue;
