@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/framework/config.h"
 #include "core/framework/registry.h"
 #include "core/model/kinematics.h"
 #include "core/model/model_description.h"
@@ -26,6 +27,39 @@ struct BodyResolverOptions {
   std::vector<std::string> cartesian_arms;
   double damping = 1e-3;   ///< λ of the damped least-squares solves; 0: undamped
   double k_posture = 1.0;  ///< gain of the posture task in null spaces [1/s]
+};
+
+/// The config keys every balance controller that resolves through BodyResolver shares, declared
+/// once: a controller's config derives from it and calls Visit() where these keys belong among
+/// its own (they stay flat: `com_zmp.support_leg`, `dcm_stabilizer.support_leg`).
+struct BodyMotionKeys {
+  std::string resolver = "mecom";
+  std::string support_leg = "right_leg";
+  std::vector<std::string> cartesian_arms;
+  double start_time = 1.0;
+  double reference_window = 0.5;
+  double damping = 1e-3;
+  double max_joint_speed = 3.0;
+
+  template <class A>
+  void Visit(A& a) {
+    a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
+    a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
+    a("cartesian_arms", cartesian_arms,
+      Doc("arm sections that hold their hand still in the world (embedded Cartesian motion); the "
+          "others hold their joints"));
+    a("start_time", start_time, Doc("the controller holds the posture until then [s]").Min(0));
+    a("reference_window", reference_window,
+      Doc("the CoM and ZMP references are the means over the last this long before start_time [s]").Greater(0));
+    a.Check(reference_window <= start_time || start_time == 0, "reference_window", "at most start_time");
+    a("damping", damping, Doc("damping λ of the damped least-squares solves").Greater(0));
+    a("max_joint_speed", max_joint_speed, Doc("joint speed limit; faster commands are scaled down [rad/s]").Greater(0));
+  }
+
+  /// The resolver's options from these keys and the controller's posture gain.
+  BodyResolverOptions ResolverOptions(double k_posture) const {
+    return BodyResolverOptions{resolver, support_leg, cartesian_arms, damping, k_posture};
+  }
 };
 
 /// What one resolution gives, before any speed or joint limit.

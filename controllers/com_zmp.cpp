@@ -23,20 +23,13 @@
 namespace counterpoise {
 namespace {
 
-struct ComZmpConfig {
+struct ComZmpConfig : BodyMotionKeys {
   double k_com = 1.0;
   double k_zmp = 0.3;
   double k_height = 2.0;
   double k_orientation = 5.0;
   double k_posture = 1.0;
   bool augmentation = true;
-  std::string resolver = "mecom";
-  std::string support_leg = "right_leg";
-  std::vector<std::string> cartesian_arms;
-  double start_time = 1.0;
-  double reference_window = 0.5;
-  double damping = 1e-3;
-  double max_joint_speed = 3.0;
   std::string reference = "fixed";
   double k_shift = 0.5;
   double augmentation_time_constant = 0.0;
@@ -75,17 +68,7 @@ struct ComZmpConfig {
       Doc("feed-forward variant only (inert while augmentation_feedforward is 0): it moves no faster "
           "than what is pending over this time, so that the small changes of a noisy estimate do not "
           "shake the body [s]").Greater(0));
-    a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
-    a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
-    a("cartesian_arms", cartesian_arms,
-      Doc("arm sections that hold their hand still in the world (embedded Cartesian motion); the "
-          "others hold their joints"));
-    a("start_time", start_time, Doc("the controller holds the posture until then [s]").Min(0));
-    a("reference_window", reference_window,
-      Doc("the CoM and ZMP references are the means over the last this long before start_time [s]").Greater(0));
-    a.Check(reference_window <= start_time || start_time == 0, "reference_window", "at most start_time");
-    a("damping", damping, Doc("damping λ of the damped least-squares solves").Greater(0));
-    a("max_joint_speed", max_joint_speed, Doc("joint speed limit; faster commands are scaled down [rad/s]").Greater(0));
+    BodyMotionKeys::Visit(a);
     a("reference", reference,
       Doc("fixed: the references never change (the paper); shift: the previous approach, the "
           "measured ZMP deviation slowly shifts the CoM reference; wrench_offset: the measured hand "
@@ -113,13 +96,7 @@ class ComZmpController final : public BalanceController {
     }
     robot_ = context.robot_model;
     model_ = std::make_unique<KinematicModel>(robot_->robot);
-    BodyResolverOptions options;
-    options.method = config.resolver;
-    options.support_leg = config.support_leg;
-    options.cartesian_arms = config.cartesian_arms;
-    options.damping = config.damping;
-    options.k_posture = config.k_posture;
-    resolver_ = std::make_unique<BodyResolver>(*robot_, *model_, options, context);
+    resolver_ = std::make_unique<BodyResolver>(*robot_, *model_, config.ResolverOptions(config.k_posture), context);
     reference_ = config.reference == "shift"           ? Reference::kShift
                  : config.reference == "wrench_offset" ? Reference::kWrenchOffset
                                                        : Reference::kFixed;

@@ -25,18 +25,11 @@
 namespace counterpoise {
 namespace {
 
-struct DcmStabilizerConfig {
+struct DcmStabilizerConfig : BodyMotionKeys {
   bool augmentation = true;
   double k_height = 2.0;
   double k_orientation = 5.0;
   double k_posture = 1.0;
-  std::string resolver = "mecom";
-  std::string support_leg = "right_leg";
-  std::vector<std::string> cartesian_arms;
-  double start_time = 1.0;
-  double reference_window = 0.5;
-  double damping = 1e-3;
-  double max_joint_speed = 3.0;
 
   template <class A>
   void Visit(A& a) {
@@ -44,17 +37,7 @@ struct DcmStabilizerConfig {
     a("k_height", k_height, Doc("gain holding the CoM height [1/s]").Min(0));
     a("k_orientation", k_orientation, Doc("gain holding the pelvis orientation [1/s]").Min(0));
     a("k_posture", k_posture, Doc("gain of the posture task in null spaces [1/s]").Min(0));
-    a("resolver", resolver, Doc("MECoM (eq. 3–4) or the whole-body pseudo-inverse baseline").OneOf({"mecom", "whole_body"}));
-    a("support_leg", support_leg, Doc("the base section of the MECoM resolution (a leg section)"));
-    a("cartesian_arms", cartesian_arms,
-      Doc("arm sections that hold their hand still in the world (embedded Cartesian motion); the "
-          "others hold their joints"));
-    a("start_time", start_time, Doc("the controller holds the posture until then [s]").Min(0));
-    a("reference_window", reference_window,
-      Doc("the CoM and ZMP references are the means over the last this long before start_time [s]").Greater(0));
-    a.Check(reference_window <= start_time || start_time == 0, "reference_window", "at most start_time");
-    a("damping", damping, Doc("damping λ of the damped least-squares solves").Greater(0));
-    a("max_joint_speed", max_joint_speed, Doc("joint speed limit; faster commands are scaled down [rad/s]").Greater(0));
+    BodyMotionKeys::Visit(a);
   }
 };
 
@@ -70,7 +53,7 @@ class DcmStabilizer final : public BalanceController {
     model_ = std::make_unique<KinematicModel>(robot_->robot);
     resolver_ = std::make_unique<BodyResolver>(
         *robot_, *model_,
-        BodyResolverOptions{config.resolver, config.support_leg, config.cartesian_arms, config.damping, config.k_posture},
+        config.ResolverOptions(config.k_posture),
         context);
     hands_ = FindPayloadHands(*robot_, info_.wrist_sensors, "dcm_stabilizer");
     ActuatedJointLimits(robot_->robot, &lower_, &upper_);
