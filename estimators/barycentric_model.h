@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -40,14 +42,25 @@ struct Sums {
     torque_rhs.setZero(p);
     force_yy = torque_yy = count = 0.0;
   }
-  void Add(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y) {
-    force_info.noalias() += phi.topRows<3>().transpose() * phi.topRows<3>();
-    torque_info.noalias() += phi.bottomRows<3>().transpose() * phi.bottomRows<3>();
-    force_rhs.noalias() += phi.topRows<3>().transpose() * y.head<3>();
-    torque_rhs.noalias() += phi.bottomRows<3>().transpose() * y.tail<3>();
-    force_yy += y.head<3>().squaredNorm();
-    torque_yy += y.tail<3>().squaredNorm();
-    count += 1.0;
+  // The sums of one sample. Coefficient-wise products: at these sizes the blocked kernels'
+  // packing costs more than the arithmetic.
+  void Set(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y) {
+    force_info.noalias() = phi.topRows<3>().transpose().lazyProduct(phi.topRows<3>());
+    torque_info.noalias() = phi.bottomRows<3>().transpose().lazyProduct(phi.bottomRows<3>());
+    force_rhs.noalias() = phi.topRows<3>().transpose().lazyProduct(y.head<3>());
+    torque_rhs.noalias() = phi.bottomRows<3>().transpose().lazyProduct(y.tail<3>());
+    force_yy = y.head<3>().squaredNorm();
+    torque_yy = y.tail<3>().squaredNorm();
+    count = 1.0;
+  }
+  void Add(const Sums& o) {
+    force_info += o.force_info;
+    torque_info += o.torque_info;
+    force_rhs += o.force_rhs;
+    torque_rhs += o.torque_rhs;
+    force_yy += o.force_yy;
+    torque_yy += o.torque_yy;
+    count += o.count;
   }
   void Scale(double s) {
     force_info *= s;
@@ -131,7 +144,8 @@ struct BarycentricModel {
                                 const MatP& covariance, double force_var, double torque_var,
                                 const Eigen::Vector3d& com) const {
     const Eigen::Matrix<double, 6, 1> e = y - phi * theta;
-    Eigen::Matrix<double, 6, 6> S = phi * covariance * phi.transpose();
+    const Regressor phi_p = phi.lazyProduct(covariance);
+    Eigen::Matrix<double, 6, 6> S = phi_p.lazyProduct(phi.transpose());
     S.diagonal().head<3>().array() += force_var;
     S.diagonal().tail<3>().array() += torque_var;
     const Eigen::Matrix<double, 6, 1> d = phi.col(0) + phi.middleCols<3>(1) * com;
@@ -170,6 +184,108 @@ struct BarycentricModel {
   }
 };
 
+/// The CoM is reported as the fit has it in the directions the data has observed (posterior std
+/// under observable_std). In the others (gravity, in a pose the wrist holds) the fit of a few
+/// samples, after a change of load, pretends to see it through the wrist's small accelerations,
+/// and the controller would feel every such jump: there the value reported before stands, unless
+/// the fit now knows that direction better than it was known then.
+struct HeldCom {
+  bool any = false;                                  // a CoM has been reported
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  // how well it was known
+
+  /// `estimate` was just filled from θ and its covariance; `reported` is the CoM reported before.
+  void Hold(const VecP& theta, const MatP& theta_covariance, double observable_std, const Eigen::Vector3d& reported,
+            PayloadEstimate* estimate) {
+    const double m = theta[0];
+    const double mass_std = std::sqrt(std::max(0.0, theta_covariance(0, 0)));
+    if (!(m > 0 && m > 3 * mass_std)) return;  // no CoM reported at all
+    const Eigen::Vector3d h = theta.segment<3>(1);
+    Eigen::Matrix<double, 3, 4> J;
+    J << -h / (m * m), Eigen::Matrix3d::Identity() / m;
+    const Eigen::Matrix3d cov = J * theta_covariance.topLeftCorner<4, 4>() * J.transpose();
+    const Eigen::Matrix3d held = covariance;
+    covariance = cov;
+    if (!any) {
+      any = true;
+      return;
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
+    for (int i = 0; i < 3; ++i) {
+      const double now = std::max(0.0, eigen.eigenvalues()[i]);
+      const Eigen::Vector3d v = eigen.eigenvectors().col(i);
+      const double then = v.dot(held * v);
+      if (std::sqrt(now) < observable_std || now <= then) continue;
+      estimate->com += v * v.dot(reported - estimate->com);
+      covariance += (then - now) * v * v.transpose();
+    }
+  }
+};
+
+/// The keys of the bias's random walk, the same in every estimator that fits a bias.
+struct BiasWalkKeys {
+  double force = 0.01;     // 0.6 N in an hour
+  double torque = 0.0005;  // 0.03 N·m in an hour
+
+  template <class A>
+  void Visit(A& a, const char* force_doc) {
+    a("bias_force_walk", force, Doc(force_doc).Min(0));
+    a("bias_torque_walk", torque, Doc("random walk of the torque bias, likewise [N·m/√s]").Min(0));
+  }
+  /// Its variance a second on each entry of the model's bias block: the constant part b₀ walks,
+  /// a drift rate b₁ does not.
+  VecP Variance(const BarycentricModel& model) const {
+    VecP v = VecP::Zero(model.params - model.bias_at);
+    if (model.bias) {
+      v.head<3>().setConstant(force * force);
+      v.segment<3>(3).setConstant(torque * torque);
+    }
+    return v;
+  }
+};
+
+/// What earlier loads said about the sensor bias, carried across a change of load: the bias is
+/// the sensor's, not the load's. Within one load the fit takes the bias as constant (the detector
+/// sees when it is not); across loads it random-walks, so what was known of it at time t is known
+/// less well later: its covariance grows by the walk's variance times the time since. Without
+/// that, a bias learnt while it drifted would be held to forever after, and every new pose would
+/// disagree with it. Fixed-capacity storage: nothing here allocates.
+struct KeptBias {
+  bool any = false;
+  double t = 0.0;   // the time the estimate stands for
+  VecP mean;        // of the bias block of θ
+  MatP covariance;  // of it, at t
+  MatP aged;        // scratch
+  Eigen::LLT<MatP> llt;
+
+  /// The time a constant-bias fit over a load held from `since` to `until` stands for: the fit
+  /// is the walk's mean over the load, which differs from the walk at `until` by a variance of
+  /// q·L/3 (L = until − since), the walk's own over L/3.
+  static double StandsFor(double since, double until) { return until - (until - since) / 3.0; }
+
+  void Keep(const VecP& bias_mean, const MatP& bias_covariance, double at) {
+    mean = bias_mean;
+    covariance = bias_covariance;
+    t = at;
+    any = true;
+  }
+  /// Its information and right-hand side at time `now`, in the bias block (the last rows) of the
+  /// p-sized `info` and `rhs`; zero elsewhere.
+  void Information(double now, const VecP& walk_variance, int params, MatP* info, VecP* rhs) {
+    info->setZero(params, params);
+    rhs->setZero(params);
+    if (!any) return;
+    const int b = static_cast<int>(mean.size());
+    aged = covariance;
+    aged.diagonal() += walk_variance * std::max(0.0, now - t);
+    llt.compute(aged);
+    if (llt.info() != Eigen::Success) return;
+    auto block = info->bottomRightCorner(b, b);
+    block.setIdentity();
+    llt.solveInPlace(block);
+    rhs->tail(b).noalias() = info->bottomRightCorner(b, b) * mean;
+  }
+};
+
 /// The keys both linear estimators have. Each config derives from it and lists its own keys
 /// between VisitModel and VisitEstimate, so that every key keeps its place.
 struct LinearEstimatorKeys {
@@ -179,6 +295,7 @@ struct LinearEstimatorKeys {
   double torque_sigma = 0.005;
   double observable_std = 0.001;
   double valid_mass_std = 0.01;
+  BiasWalkKeys bias_walk;
   ChangeDetectorConfig change;
   ToolConfig tool;
 
@@ -219,6 +336,7 @@ class LinearEstimatorBase : public PayloadEstimator {
     RigidBodyInertia tool;
     TareState tare;
     PayloadEstimate estimate;
+    HeldCom held_com;  // the CoM reported, held where the fit does not observe it
   };
 
   std::vector<std::string> TraceColumns() const override {
@@ -258,7 +376,9 @@ class LinearEstimatorBase : public PayloadEstimator {
   }
 
   void FillEstimate(const VecP& theta, const MatP& covariance, StateBase& st) const {
+    const Eigen::Vector3d reported = st.estimate.com;
     model_.FillEstimate(theta, covariance, keys_.observable_std, keys_.valid_mass_std, &st.estimate);
+    st.held_com.Hold(theta, covariance, keys_.observable_std, reported, &st.estimate);
   }
 
   LinearEstimatorKeys keys_;

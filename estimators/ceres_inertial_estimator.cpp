@@ -69,6 +69,7 @@ struct CeresInertialConfig {
   int max_iterations = 10;
   double observable_std = 0.001;
   double valid_mass_std = 0.01;
+  BiasWalkKeys bias_walk;
   ChangeDetectorConfig change;
   ToolConfig tool;
 
@@ -83,6 +84,9 @@ struct CeresInertialConfig {
     a("bias_drift", bias_drift,
       Doc("with estimate_bias: none (a constant bias) or linear (constant plus a rate, b₀ + b₁·t)")
           .OneOf({"none", "linear"}));
+    bias_walk.Visit(a,
+                    "random walk of the force bias, std after one second: within one load the bias is "
+                    "taken as constant, and what earlier loads said of it ages by this [N/√s]");
     a("force_sigma", force_sigma,
       Doc("force noise the fit starts from; the noise level is then estimated from the residuals [N]").Greater(0));
     a("torque_sigma", torque_sigma, Doc("torque noise, likewise [N·m]").Greater(0));
@@ -226,11 +230,14 @@ class CeresInertialEstimator final : public PayloadEstimator {
         tools_(ResolveTools(config.tool, context.plant)),
         model_(true, config.estimate_bias, config.bias_drift == "linear"),
         params_(model_.params),
+        walk_var_(config.bias_walk.Variance(model_)),
         map_(new BarycentricFunctor{config.estimate_inertia}) {}
 
   struct State : ComponentState {
     Sums load, up, down;  // since the change; since each CUSUM side left zero
-    MatP kept_info;       // what earlier loads told about the bias
+    Sums sample;          // scratch: the last sample's
+    KeptBias kept;        // what earlier loads told about the bias
+    MatP kept_info;       // its information now
     VecP kept_rhs;
     VecP x;           // (π, b) of the last solve
     MatP covariance;  // of x
@@ -245,9 +252,9 @@ class CeresInertialEstimator final : public PayloadEstimator {
     double pooled_force_dof = 0.0, pooled_torque_dof = 0.0;
     double force_var = 0.0, torque_var = 0.0;  // estimated noise variances
     double t0 = NAN, last_t = NAN, last_solve_t = -INFINITY;
+    double load_since = NAN;  // when the current load began
     bool solved = false;
-    bool reported_com = false;  // a CoM has been reported: unobserved directions hold it
-    Eigen::Matrix3d reported_com_cov = Eigen::Matrix3d::Zero();  // and how well it was known
+    HeldCom held_com;  // the CoM reported, held where the fit does not observe it
     double z = 0.0;
     long restarts = 0, outliers = 0;
     int iterations = 0;
@@ -296,7 +303,8 @@ class CeresInertialEstimator final : public PayloadEstimator {
     const WristSample& s = input.sample;
     if (st.tare.Feed(s.t, CompensateTool(s, st.tool, Wrench{}), config_.tool.tare_duration)) return st.estimate;
     const Vector6 y = ToVector(CompensateTool(s, st.tool, st.tare.bias));
-    if (std::isnan(st.t0)) st.t0 = s.t;
+    if (std::isnan(st.t0)) st.t0 = st.load_since = s.t;
+    st.kept.Information(s.t, walk_var_, params_, &st.kept_info, &st.kept_rhs);
     Regressor phi;
     model_.Fill(s, s.t - st.t0, &phi);
 
@@ -322,11 +330,12 @@ class CeresInertialEstimator final : public PayloadEstimator {
     if (up_fresh) st.up.Clear(params_);
     if (down_fresh) st.down.Clear(params_);
     if (!outlier) {
-      st.load.Add(phi, y);
-      st.up.Add(phi, y);
-      st.down.Add(phi, y);
+      st.sample.Set(phi, y);
+      st.load.Add(st.sample);
+      st.up.Add(st.sample);
+      st.down.Add(st.sample);
     }
-    if (alarm) Restart(st, st.detector.alarm_side > 0 ? st.up : st.down);
+    if (alarm) Restart(st, st.detector.alarm_side > 0 ? st.up : st.down, st.detector.onset);
     if (st.detector.up <= 0) st.up.Clear(params_);
     if (st.detector.down <= 0) st.down.Clear(params_);
 
@@ -410,41 +419,10 @@ class CeresInertialEstimator final : public PayloadEstimator {
     Covariance(st);
     UpdateNoise(st);
     const Eigen::Vector3d reported = st.estimate.com;
-    const bool had_com = st.reported_com;
     model_.FillEstimate(st.x, st.covariance, config_.observable_std, config_.valid_mass_std, &st.estimate);
     st.estimate.has_inertia = config_.estimate_inertia;
     if (!config_.estimate_inertia) st.estimate.inertia.setZero();
-    HoldUnobservedCom(st, had_com, reported);
-  }
-
-  // The CoM is reported as the fit has it in the directions the window has observed (posterior
-  // std under observable_std). In the others (gravity, in a pose the wrist holds) the fit of a
-  // window of a few samples, after a change of load, pretends to see it through the wrist's small
-  // accelerations, and the controller would feel every such jump: there the value reported before
-  // stands, unless the fit now knows that direction better than it was known then.
-  void HoldUnobservedCom(State& st, bool had_com, const Eigen::Vector3d& reported) const {
-    const double m = st.x[0];
-    const double mass_std = std::sqrt(std::max(0.0, st.covariance(0, 0)));
-    if (!(m > 0 && m > 3 * mass_std)) return;  // no CoM reported at all
-    const Eigen::Vector3d h = st.x.segment<3>(1);
-    Eigen::Matrix<double, 3, 4> J;
-    J << -h / (m * m), Eigen::Matrix3d::Identity() / m;
-    const Eigen::Matrix3d cov = J * st.covariance.topLeftCorner<4, 4>() * J.transpose();
-    const Eigen::Matrix3d held = st.reported_com_cov;
-    st.reported_com_cov = cov;
-    if (!had_com) {
-      st.reported_com = true;
-      return;
-    }
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
-    for (int i = 0; i < 3; ++i) {
-      const double now = std::max(0.0, eigen.eigenvalues()[i]);
-      const Eigen::Vector3d v = eigen.eigenvectors().col(i);
-      const double then = v.dot(held * v);
-      if (std::sqrt(now) < config_.observable_std || now <= then) continue;
-      st.estimate.com += v * v.dot(reported - st.estimate.com);
-      st.reported_com_cov += (then - now) * v * v.transpose();
-    }
+    st.held_com.Hold(st.x, st.covariance, config_.observable_std, reported, &st.estimate);
   }
 
   // The window's cost at (θ, b): the data's quadratic form and the θ prior.
@@ -531,7 +509,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
   // residuals to the noise estimate, and the bias its marginal information (the old load's
   // parameters integrated out: the inverse of the bias block of the covariance) around its
   // estimate. The fit is warm-started from the old load: the same basket.
-  void Restart(State& st, const Sums& candidate) const {
+  void Restart(State& st, const Sums& candidate, double onset) const {
     ++st.restarts;
     st.load.Subtract(candidate);
     const double fitted = 4 + (config_.estimate_inertia ? 6 : 0) + (params_ - kLoad);
@@ -544,15 +522,10 @@ class CeresInertialEstimator final : public PayloadEstimator {
     }
     const int b = params_ - kLoad;
     if (b > 0 && st.solved) {
-      const MatP bb = st.covariance.bottomRightCorner(b, b);
-      const Eigen::LLT<MatP> llt(bb);
-      if (llt.info() == Eigen::Success) {
-        st.kept_info.setZero(params_, params_);
-        st.kept_rhs.setZero(params_);
-        st.kept_info.bottomRightCorner(b, b) = llt.solve(MatP::Identity(b, b));
-        st.kept_rhs.tail(b) = st.kept_info.bottomRightCorner(b, b) * st.x.tail(b);
-      }
+      st.kept.Keep(st.x.tail(b), st.covariance.bottomRightCorner(b, b), KeptBias::StandsFor(st.load_since, onset));
+      st.kept.Information(st.last_t, walk_var_, params_, &st.kept_info, &st.kept_rhs);
     }
+    st.load_since = onset;
     st.load = candidate;
     // What the old load's fit said about the new one is gone: the load's part of the covariance
     // is the broad prior again until the next solve (due now), uncorrelated with the bias.
@@ -567,6 +540,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
   std::vector<RigidBodyInertia> tools_;
   BarycentricModel model_;  // with I_o always: a point mass has one too
   int params_;
+  VecP walk_var_;  // of the bias block, a second
   BarycentricMap map_;
 };
 

@@ -26,8 +26,11 @@ using Matrix6 = Eigen::Matrix<double, 6, 6>;
 struct KalmanConfig : LinearEstimatorKeys {
   double mass_walk = 0.001;
   double com_walk = 0.0001;
-  double bias_force_walk = 0.05;
-  double bias_torque_walk = 0.0025;
+
+  // The filter's only memory of the bias within a load is this walk, so it follows a drift by
+  // it: wider than the walk of the least-squares fits, which only ages what a change of load
+  // carries over (estimators/barycentric_model.h, KeptBias).
+  KalmanConfig() { bias_walk = BiasWalkKeys{0.05, 0.0025}; }
 
   template <class A>
   void Visit(A& a) {
@@ -38,8 +41,7 @@ struct KalmanConfig : LinearEstimatorKeys {
           "[kg/√s]")
           .Min(0));
     a("com_walk", com_walk, Doc("random walk of each first-moment entry m·c, std after one second [kg·m/√s]").Min(0));
-    a("bias_force_walk", bias_force_walk, Doc("random walk of the force bias, std after one second [N/√s]").Min(0));
-    a("bias_torque_walk", bias_torque_walk, Doc("random walk of the torque bias [N·m/√s]").Min(0));
+    bias_walk.Visit(a, "random walk of the force bias, std after one second [N/√s]");
     VisitEstimate(a);
   }
 };
@@ -53,10 +55,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     walk_var_.setZero(model_.params);
     walk_var_[0] = config.mass_walk * config.mass_walk;
     walk_var_.segment<3>(1).setConstant(config.com_walk * config.com_walk);
-    if (model_.bias) {
-      walk_var_.segment<3>(model_.bias_at).setConstant(config.bias_force_walk * config.bias_force_walk);
-      walk_var_.segment<3>(model_.bias_at + 3).setConstant(config.bias_torque_walk * config.bias_torque_walk);
-    }
+    walk_var_.tail(model_.params - model_.bias_at) = config.bias_walk.Variance(model_);
   }
 
   struct State : StateBase {
@@ -66,6 +65,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     // The same since each side of the detector left zero: a change's samples, taken back on an alarm.
     double up_excess[3] = {0, 0, 0}, down_excess[3] = {0, 0, 0};  // force, torque, samples
     Sums up, down;  // the samples since each side left zero, for the new load on an alarm
+    Sums sample;    // scratch: the last sample's
     double samples = 0.0;
     double last_t = NAN;
   };
@@ -110,33 +110,39 @@ class KalmanEstimator final : public LinearEstimatorBase {
       st.up.Clear(model_.params);
       st.down.Clear(model_.params);
     } else {
-      st.up.Add(phi, y);
-      st.down.Add(phi, y);
+      st.sample.Set(phi, y);
+      st.up.Add(st.sample);
+      st.down.Add(st.sample);
     }
 
     // Update, in Joseph form: the prior is broad (100 kg) and the data tells the mass to grams, a
     // range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic, loses
     // accuracy to cancellation.
     const Vector6 e = y - phi * st.theta;
-    const Regressor PhiP = phi * st.covariance;  // 6 × p
-    Matrix6 S = PhiP * phi.transpose();
+    // Coefficient-wise products throughout: at these sizes the blocked kernels' packing costs
+    // more than the arithmetic.
+    const Regressor PhiP = phi.lazyProduct(st.covariance);  // 6 × p
+    Matrix6 S = PhiP.lazyProduct(phi.transpose());
     S.diagonal().head<3>().array() += st.force_var;
     S.diagonal().tail<3>().array() += st.torque_var;
     const Eigen::LLT<Matrix6> llt(S);
     const Regressor gain_t = llt.solve(PhiP);  // Kᵀ = S⁻¹ Φ P
     st.theta.noalias() += gain_t.transpose() * e;
-    MatP ikh = -gain_t.transpose() * phi;
+    MatP ikh = -gain_t.transpose().lazyProduct(phi);
     ikh.diagonal().array() += 1.0;
-    MatP next = ikh * st.covariance * ikh.transpose();
+    const MatP ikh_p = ikh.lazyProduct(st.covariance);
+    MatP next = ikh_p.lazyProduct(ikh.transpose());
     Eigen::Matrix<double, 6, 1> r;
     r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
-    next.noalias() += gain_t.transpose() * r.asDiagonal() * gain_t;
+    const Regressor r_gain = r.asDiagonal() * gain_t;
+    next.noalias() += gain_t.transpose().lazyProduct(r_gain);
     st.covariance = 0.5 * (next + next.transpose());
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
     // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself.
     const Vector6 residual = y - phi * st.theta;
-    const Matrix6 explained = phi * st.covariance * phi.transpose();
+    const Regressor phi_p = phi.lazyProduct(st.covariance);
+    const Matrix6 explained = phi_p.lazyProduct(phi.transpose());
     const double excess_f = residual.head<3>().squaredNorm() + explained.diagonal().head<3>().sum();
     const double excess_n = residual.tail<3>().squaredNorm() + explained.diagonal().tail<3>().sum();
     if (!alarm) {  // the alarm's own sample belongs to the change

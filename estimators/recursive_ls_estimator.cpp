@@ -48,6 +48,9 @@ struct RecursiveLsConfig : LinearEstimatorKeys {
     a("bias_drift", bias_drift,
       Doc("with estimate_bias: none (a constant bias) or linear (constant plus a rate, b₀ + b₁·t)")
           .OneOf({"none", "linear"}));
+    bias_walk.Visit(a,
+                    "random walk of the force bias, std after one second: within one load the bias is "
+                    "taken as constant, and what earlier loads said of it ages by this [N/√s]");
     VisitNoise(a);
     a("memory", memory,
       Doc("time constant of an exponential forgetting of old samples; 0: every sample since the last "
@@ -66,20 +69,25 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
         config_(config),
         params_(model_.params),
         load_params_(model_.load_params),
-        prior_std_(model_.prior_std) {}
+        prior_std_(model_.prior_std),
+        walk_var_(config.bias_walk.Variance(model_)) {}
 
   struct State : StateBase {
     Sums load, up, down;  // since the change; since each CUSUM side left zero
-    MatP kept_info;       // information carried over from earlier loads (the bias's)
+    Sums sample;          // scratch: the last sample's
+    KeptBias kept;        // what earlier loads said of the bias
+    MatP kept_info;       // its information now
     VecP kept_rhs;
     VecP theta;
     MatP covariance;
-    MatP system;  // scratch: the whitened information
+    MatP system, shifted;  // scratch: the whitened information, and it less the prior's
+    Eigen::LLT<MatP> llt;
     Eigen::SelfAdjointEigenSolver<MatP> eigen;
     double pooled_force_rss = 0.0, pooled_torque_rss = 0.0;  // of earlier loads
     double pooled_force_dof = 0.0, pooled_torque_dof = 0.0;
     double seen = 0.0;  // directions the data determines
     double t0 = NAN, last_t = NAN;
+    double load_since = NAN;  // when the current load began
   };
 
   std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
@@ -93,6 +101,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     st->theta.setZero(params_);
     st->covariance = prior_std_.cwiseAbs2().asDiagonal();
     st->system.setZero(params_, params_);
+    st->shifted.setZero(params_, params_);
     st->eigen = Eigen::SelfAdjointEigenSolver<MatP>(params_);
     return st;
   }
@@ -102,7 +111,8 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     const WristSample& s = input.sample;
     Vector6 y;
     if (!Compensate(s, st, &y)) return st.estimate;
-    if (std::isnan(st.t0)) st.t0 = s.t;
+    if (std::isnan(st.t0)) st.t0 = st.load_since = s.t;
+    st.kept.Information(s.t, walk_var_, params_, &st.kept_info, &st.kept_rhs);
     Regressor phi;
     model_.Fill(s, s.t - st.t0, &phi);
 
@@ -120,10 +130,11 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
     if (up_fresh) st.up.Clear(params_);
     if (down_fresh) st.down.Clear(params_);
-    st.load.Add(phi, y);
-    st.up.Add(phi, y);
-    st.down.Add(phi, y);
-    if (alarm) Restart(st, st.detector.alarm_side > 0 ? st.up : st.down);
+    st.sample.Set(phi, y);
+    st.load.Add(st.sample);
+    st.up.Add(st.sample);
+    st.down.Add(st.sample);
+    if (alarm) Restart(st, st.detector.alarm_side > 0 ? st.up : st.down, st.detector.onset);
     if (st.detector.up <= 0) st.up.Clear(params_);
     if (st.detector.down <= 0) st.down.Clear(params_);
 
@@ -147,6 +158,23 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     VecP rhs(params_);
     Information(st, st.load, st.force_var, st.torque_var, &st.system, &rhs);
     st.system = prior_std_.asDiagonal() * st.system * prior_std_.asDiagonal();
+    // Where the data knows more than the prior in every direction (every eigenvalue above 1, so
+    // the system less the identity is positive definite), the prior drops out and the covariance
+    // is the inverse of the information: two Cholesky factorisations instead of the eigensystem.
+    st.shifted = st.system;
+    st.shifted.diagonal().array() -= 1.0;
+    st.llt.compute(st.shifted);
+    if (st.llt.info() == Eigen::Success) {
+      st.llt.compute(st.system);
+      if (st.llt.info() == Eigen::Success) {
+        st.seen = params_;
+        st.covariance.setIdentity(params_, params_);
+        st.llt.solveInPlace(st.covariance);
+        st.covariance = prior_std_.asDiagonal() * st.covariance * prior_std_.asDiagonal();
+        st.theta.noalias() = st.covariance * rhs;
+        return;
+      }
+    }
     st.eigen.compute(st.system);
     const auto& lambda = st.eigen.eigenvalues();
     const auto& V = st.eigen.eigenvectors();
@@ -177,7 +205,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
   // A change of load: the new load's sums are the candidate's; the old load's samples (the sums
   // minus the candidate's) leave their residuals to the noise estimate and, with the old load's
   // parameters marginalised out, their information about the bias.
-  void Restart(State& st, const Sums& candidate) const {
+  void Restart(State& st, const Sums& candidate, double onset) const {
     ++st.restarts;
     st.load.Subtract(candidate);
     MatP info;
@@ -191,17 +219,24 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     st.pooled_torque_rss += torque_rss;
     st.pooled_force_dof += dof;
     st.pooled_torque_dof += dof;
-    st.kept_info.setZero(params_, params_);
-    st.kept_rhs.setZero(params_);
     const int l = load_params_, b = params_ - load_params_;
     if (b > 0) {
+      // The bias's marginal information (the old load's parameters integrated out), with the
+      // broad prior, as an estimate and a covariance.
       MatP ll = info.topLeftCorner(l, l);
       for (int i = 0; i < l; ++i) ll(i, i) += 1.0 / (prior_std_[i] * prior_std_[i]);
       const Eigen::LDLT<MatP> ldlt(ll);
       const MatP lb = info.topRightCorner(l, b);
-      st.kept_info.bottomRightCorner(b, b) = info.bottomRightCorner(b, b) - lb.transpose() * ldlt.solve(lb);
-      st.kept_rhs.tail(b) = rhs.tail(b) - lb.transpose() * ldlt.solve(VecP(rhs.head(l)));
+      MatP bb = info.bottomRightCorner(b, b) - lb.transpose() * ldlt.solve(lb);
+      const VecP rb = rhs.tail(b) - lb.transpose() * ldlt.solve(VecP(rhs.head(l)));
+      for (int i = 0; i < b; ++i) bb(i, i) += 1.0 / (prior_std_[l + i] * prior_std_[l + i]);
+      const Eigen::LLT<MatP> llt(bb);
+      MatP covariance = MatP::Identity(b, b);
+      llt.solveInPlace(covariance);
+      st.kept.Keep(covariance * rb, covariance, KeptBias::StandsFor(st.load_since, onset));
+      st.kept.Information(st.last_t, walk_var_, params_, &st.kept_info, &st.kept_rhs);
     }
+    st.load_since = onset;
     st.load = candidate;
   }
 
@@ -213,6 +248,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
   Config config_;
   int params_, load_params_;
   VecP prior_std_;
+  VecP walk_var_;  // of the bias block, a second
 };
 
 COUNTERPOISE_REGISTER_ESTIMATOR(RecursiveLsEstimator, "recursive_ls",

@@ -196,7 +196,13 @@ bool ChangeDetector::Feed(double t, double z, double false_alarms_per_hour) {
   // The in-control run length of each side, in samples: half the false alarms are each side's.
   const double dt = (last_t - first_t) / static_cast<double>(samples - 1);
   if (!(dt > 0)) return false;
-  threshold = CusumThreshold(kReference, 2.0 * 3600.0 / (false_alarms_per_hour * dt));
+  // The threshold grows with the log of the run length: solved again only when the mean sample
+  // interval has moved by more than 1e-6 (the threshold then moves by less than 1e-6 too).
+  const double run_length = 2.0 * 3600.0 / (false_alarms_per_hour * dt);
+  if (!(std::abs(run_length - threshold_run_length) <= 1e-6 * run_length)) {
+    threshold = CusumThreshold(kReference, run_length);
+    threshold_run_length = run_length;
+  }
   if (up <= 0) up_since = t;
   if (down <= 0) down_since = t;
   up = std::max(0.0, up + z - kReference);

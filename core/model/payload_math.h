@@ -164,6 +164,7 @@ struct ChangeDetector {
   double first_t = 0.0, last_t = 0.0;
   long samples = 0;
   double threshold = 0.0;
+  double threshold_run_length = 0.0;  // the run length `threshold` was solved for
   double onset = 0.0;  // of the last alarm
   int alarm_side = 0;  // +1: the innovations rose, −1: they fell (at the last alarm)
 

@@ -75,16 +75,23 @@ BENCHMARK_CAPTURE(BM_CeresInertialSolve200, full,
                   "{memory: 0.2, solve_rate: 0, estimate_bias: true, estimate_inertia: true, tool: {source: none}}")
     ->Unit(benchmark::kMicrosecond);
 
-// One update of a linear estimator, after 1000 samples, on the shaking wrist.
+// One update of a linear estimator, after 1000 samples, on the shaking wrist. The samples are
+// replayed in a loop, their time running on (a log's time never goes back).
 void BM_LinearUpdate(benchmark::State& state, const std::string& type, const std::string& yaml) {
   const auto estimator = Build(type, yaml);
   const auto samples = ShakingSamples(3000);
   auto st = estimator->AllocateState(RunContext{});
   std::size_t k = 0;
   for (; k < 1000; ++k) estimator->Update(EstimatorInput{samples[k], nullptr}, *st);
+  double offset = 0.0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(estimator->Update(EstimatorInput{samples[k], nullptr}, *st));
-    k = k + 1 < samples.size() ? k + 1 : 1000;
+    WristSample s = samples[k];
+    s.t += offset;
+    benchmark::DoNotOptimize(estimator->Update(EstimatorInput{s, nullptr}, *st));
+    if (++k == samples.size()) {
+      k = 1000;
+      offset += samples.back().t - samples[1000].t + (samples[1].t - samples[0].t);
+    }
   }
 }
 BENCHMARK_CAPTURE(BM_LinearUpdate, recursive_ls_mass_com, "recursive_ls", "{tool: {source: none}}");

@@ -63,10 +63,8 @@ TEST(EstimatorConformance, EveryEstimatorMeetsTheScenarioTargets) {
   // estimate_bias key, run with it on, gets the mass within 0.5 % and the observed CoM axes within
   // 2 mm. Known misses, each explained in docs/estimators.md ("Conformance"), are printed, not
   // checked.
-  const std::set<std::pair<std::string, std::string>> known_misses = {
-      {"poses_1kHz_drift", "ceres_inertial"},
-      {"poses_1kHz_drift", "recursive_ls"},  {"poses_1Hz_bias", "kalman"},
-      {"poses_1Hz_drift", "kalman"}};
+  const std::set<std::pair<std::string, std::string>> known_misses = {{"poses_1Hz_bias", "kalman"},
+                                                                      {"poses_1Hz_drift", "kalman"}};
   for (const auto& entry : GetRegistry<PayloadEstimator>().entries()) {
     if (entry.origin != "built-in") continue;
     bool has_bias = false;
