@@ -209,6 +209,8 @@ struct HeldCom {
       any = true;
       return;
     }
+    // Every direction observed (each eigenvalue is at most the trace): nothing to hold.
+    if (cov.trace() < observable_std * observable_std) return;
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(cov);
     for (int i = 0; i < 3; ++i) {
       const double now = std::max(0.0, eigen.eigenvalues()[i]);
@@ -223,8 +225,8 @@ struct HeldCom {
 
 /// The keys of the bias's random walk, the same in every estimator that fits a bias.
 struct BiasWalkKeys {
-  double force = 0.01;     // 0.6 N in an hour
-  double torque = 0.0005;  // 0.03 N·m in an hour
+  double force = 0.02;    // 1.2 N in an hour (docs/estimators.md: the walk's sensitivity)
+  double torque = 0.001;  // 0.06 N·m in an hour
 
   template <class A>
   void Visit(A& a, const char* force_doc) {

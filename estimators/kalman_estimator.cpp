@@ -65,7 +65,13 @@ class KalmanEstimator final : public LinearEstimatorBase {
     // The same since each side of the detector left zero: a change's samples, taken back on an alarm.
     double up_excess[3] = {0, 0, 0}, down_excess[3] = {0, 0, 0};  // force, torque, samples
     Sums up, down;  // the samples since each side left zero, for the new load on an alarm
+    Sums load;      // the samples since the load began, for a refit at a new noise level
     Sums sample;    // scratch: the last sample's
+    KeptBias kept;  // the bias as the filter had it at the last change of load
+    MatP kept_info, info;  // scratch
+    VecP kept_rhs, rhs;
+    Eigen::LLT<MatP> llt;
+    double built_force_var = 0.0, built_torque_var = 0.0;  // the noise the samples were weighed at
     double samples = 0.0;
     double last_t = NAN;
   };
@@ -76,7 +82,10 @@ class KalmanEstimator final : public LinearEstimatorBase {
     st->theta.setZero(model_.params);
     st->up.Clear(model_.params);
     st->down.Clear(model_.params);
+    st->load.Clear(model_.params);
     st->covariance = model_.prior_std.cwiseAbs2().asDiagonal();
+    st->built_force_var = st->force_var;
+    st->built_torque_var = st->torque_var;
     return st;
   }
 
@@ -95,6 +104,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     st.z = model_.StandardisedInnovation(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, DetectorCom(st));
     const bool up_fresh = st.detector.up <= 0, down_fresh = st.detector.down <= 0;
     const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
+    st.sample.Set(phi, y);
     if (up_fresh) std::fill(st.up_excess, st.up_excess + 3, 0.0);
     if (down_fresh) std::fill(st.down_excess, st.down_excess + 3, 0.0);
     if (up_fresh) st.up.Clear(model_.params);
@@ -110,10 +120,10 @@ class KalmanEstimator final : public LinearEstimatorBase {
       st.up.Clear(model_.params);
       st.down.Clear(model_.params);
     } else {
-      st.sample.Set(phi, y);
       st.up.Add(st.sample);
       st.down.Add(st.sample);
     }
+    st.load.Add(st.sample);
 
     // Update, in Joseph form: the prior is broad (100 kg) and the data tells the mass to grams, a
     // range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic, loses
@@ -158,18 +168,50 @@ class KalmanEstimator final : public LinearEstimatorBase {
     const double sf2 = config_.force_sigma * config_.force_sigma, sn2 = config_.torque_sigma * config_.torque_sigma;
     st.force_var = (3 * sf2 + st.force_excess) / (3 + 3 * st.samples);
     st.torque_var = (3 * sn2 + st.torque_excess) / (3 + 3 * st.samples);
+    if (OffByMoreThanTwo(st.force_var, st.built_force_var) || OffByMoreThanTwo(st.torque_var, st.built_torque_var)) {
+      Refit(st, s.t);
+    }
 
     FillEstimate(st.theta, st.covariance, st);
     return st.estimate;
   }
 
  private:
+  // A filter weighs each sample at the noise level known when it came. Where that level was far
+  // off (the configured sigma before the residuals told it, or a quiet start before the wrist
+  // shook), the early samples would keep a weight the later ones do not have: the estimate then
+  // holds to them and its innovations drift, which the detector takes for a change. Weights off
+  // by a factor r cost (1 + r)²/4r of the variance of the rightly weighted fit (two equal halves
+  // of the data): 12.5 % at r = 2, the most this lets through before the fit is redone.
+  static bool OffByMoreThanTwo(double now, double then) { return now > 2 * then || then > 2 * now; }
+
+  // The load's samples, weighed again at the noise level now, with what the filter had of the
+  // bias at the last change of load (aged by its walk) and the broad prior: the least-squares
+  // fit the filter would have reached had it known this noise level from the start (the walk
+  // of the load's parameters within the load left out).
+  void Refit(State& st, double now) const {
+    const int p = model_.params;
+    st.kept.Information(now, walk_var_.tail(p - model_.bias_at), p, &st.kept_info, &st.kept_rhs);
+    st.info = st.load.force_info / st.force_var + st.load.torque_info / st.torque_var + st.kept_info;
+    st.rhs = st.load.force_rhs / st.force_var + st.load.torque_rhs / st.torque_var + st.kept_rhs;
+    st.info.diagonal().array() += model_.prior_std.head(p).cwiseAbs2().cwiseInverse().array();
+    st.llt.compute(st.info);
+    if (st.llt.info() != Eigen::Success) return;
+    st.covariance.setIdentity(p, p);
+    st.llt.solveInPlace(st.covariance);
+    st.theta.noalias() = st.covariance * st.rhs;
+    st.built_force_var = st.force_var;
+    st.built_torque_var = st.torque_var;
+  }
+
   // A change of load: the load's parameters start again from the prior, uncorrelated with the
   // bias, which keeps its estimate and covariance; the samples since the change's onset (before
   // this one, which the update adds) then inform the new load, the bias taken at its estimate.
   void Restart(State& st, const Sums& since) const {
     ++st.restarts;
     const int l = model_.load_params, p = model_.params;
+    if (p > l) st.kept.Keep(st.theta.tail(p - l), st.covariance.bottomRightCorner(p - l, p - l), st.last_t);
+    st.load = since;
     MatP info = since.force_info / st.force_var + since.torque_info / st.torque_var;
     VecP rhs = since.force_rhs / st.force_var + since.torque_rhs / st.torque_var;
     MatP ll = info.topLeftCorner(l, l);

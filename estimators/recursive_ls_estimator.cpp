@@ -80,7 +80,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     VecP kept_rhs;
     VecP theta;
     MatP covariance;
-    MatP system, shifted;  // scratch: the whitened information, and it less the prior's
+    MatP system, shifted;  // scratch: the whitened information, and its inverse
     Eigen::LLT<MatP> llt;
     Eigen::SelfAdjointEigenSolver<MatP> eigen;
     double pooled_force_rss = 0.0, pooled_torque_rss = 0.0;  // of earlier loads
@@ -161,16 +161,22 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     // Where the data knows more than the prior in every direction (every eigenvalue above 1, so
     // the system less the identity is positive definite), the prior drops out and the covariance
     // is the inverse of the information: two Cholesky factorisations instead of the eigensystem.
-    st.shifted = st.system;
-    st.shifted.diagonal().array() -= 1.0;
-    st.llt.compute(st.shifted);
+    // Whitened, every eigenvalue above 1 is every eigenvalue of the inverse below 1: the inverse's
+    // trace below 1 shows it at once (its largest eigenvalue is at most its trace); otherwise the
+    // system less the identity has a Cholesky factor exactly when it holds.
+    st.llt.compute(st.system);
     if (st.llt.info() == Eigen::Success) {
-      st.llt.compute(st.system);
-      if (st.llt.info() == Eigen::Success) {
+      st.shifted.setIdentity(params_, params_);
+      st.llt.solveInPlace(st.shifted);
+      bool all_seen = st.shifted.trace() < 1.0;
+      if (!all_seen) {
+        st.covariance = st.system;
+        st.covariance.diagonal().array() -= 1.0;
+        all_seen = Eigen::LLT<MatP>(st.covariance).info() == Eigen::Success;
+      }
+      if (all_seen) {
         st.seen = params_;
-        st.covariance.setIdentity(params_, params_);
-        st.llt.solveInPlace(st.covariance);
-        st.covariance = prior_std_.asDiagonal() * st.covariance * prior_std_.asDiagonal();
+        st.covariance = prior_std_.asDiagonal() * st.shifted * prior_std_.asDiagonal();
         st.theta.noalias() = st.covariance * rhs;
         return;
       }

@@ -107,19 +107,21 @@ simulations:
       - {name: bias_tare, replay_from: 0.2, eval_from: 2.6, eval_to: 3.0}
 
 # Recordings made from first principles (core/model/payload_math.h, MakeStaticPoseLog), shaped like
-# a wrist sensor's calibration on the robot: 30 static poses one second apart, an unknown sensor
+# a wrist sensor's calibration on the robot: static poses one second apart, an unknown sensor
 # bias of 5–20 N and 0.2–1 N·m, noise above the configured sigma (0.1 N, 0.005 N·m) and readings
 # quantised. Each estimator runs with tool.source: none and, where it has the key,
 # estimate_bias: true; scored over the last pose: the mass, and the CoM on the axes observed.
+# At 1 Hz a pose is one sample: 30 of them leave the mass a posterior std of 5 g (0.43 %), against
+# which a 0.5 % criterion is luck; 90 bring it to about 0.25 %. At 1 kHz 30 poses are plenty.
 recordings:
   - name: poses_1Hz_bias
-    log: {rate: 1, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025, seed: 1}
+    log: {rate: 1, poses: 90, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025, seed: 1}
   - name: poses_1kHz_bias
     log: {rate: 1000, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025, seed: 2}
   # The bias drifts over the first half (0.9 N and 0.05 N·m in all), then stays.
   - name: poses_1Hz_drift
-    log: {rate: 1, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025,
-          force_drift: [0.048, -0.028, 0.06], torque_drift: [0.0024, -0.0012, 0.0032], drift_until: 15, seed: 3}
+    log: {rate: 1, poses: 90, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025,
+          force_drift: [0.016, -0.0093333, 0.02], torque_drift: [0.0008, -0.0004, 0.0010667], drift_until: 45, seed: 3}
   - name: poses_1kHz_drift
     log: {rate: 1000, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025,
           force_drift: [0.048, -0.028, 0.06], torque_drift: [0.0024, -0.0012, 0.0032], drift_until: 15, seed: 4}

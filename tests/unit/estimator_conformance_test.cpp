@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <map>
-#include <set>
 
 #include "core/framework/registry.h"
 #include "test_util.h"
@@ -61,10 +60,7 @@ TEST(EstimatorConformance, EveryEstimatorMeetsTheScenarioTargets) {
   }
   // The recordings made from first principles (docs/estimators.md): every estimator with an
   // estimate_bias key, run with it on, gets the mass within 0.5 % and the observed CoM axes within
-  // 2 mm. Known misses, each explained in docs/estimators.md ("Conformance"), are printed, not
-  // checked.
-  const std::set<std::pair<std::string, std::string>> known_misses = {{"poses_1Hz_bias", "kalman"},
-                                                                      {"poses_1Hz_drift", "kalman"}};
+  // 2 mm.
   for (const auto& entry : GetRegistry<PayloadEstimator>().entries()) {
     if (entry.origin != "built-in") continue;
     bool has_bias = false;
@@ -73,17 +69,12 @@ TEST(EstimatorConformance, EveryEstimatorMeetsTheScenarioTargets) {
     SCOPED_TRACE("estimator " + entry.name);
     for (const char* recording : {"poses_1Hz_bias", "poses_1kHz_bias", "poses_1Hz_drift", "poses_1kHz_drift"}) {
       const Row& r = table.at({recording, entry.name});
-      if (known_misses.count({recording, entry.name})) {
-        std::cout << "known miss: " << recording << ", " << entry.name << ": mass " << r.mass_pct << " %, CoM "
-                  << r.com_mm << " mm\n";
-        continue;
-      }
       EXPECT_LE(r.mass_pct, 0.5) << recording << ": mass error " << r.mass_pct << " % > 0.5 %";
       EXPECT_LE(r.com_mm, 2.0) << recording << ": observed CoM error " << r.com_mm << " mm > 2 mm";
     }
   }
   // The motion-aware fits must also hold up while the wrist shakes.
-  for (const char* name : {"ceres_inertial", "recursive_ls"}) {
+  for (const char* name : {"ceres_inertial", "recursive_ls", "kalman"}) {
     const Row& shaking = table.at({"fast_shaking", name});
     EXPECT_LE(shaking.mass_pct, 2.0) << name << ", fast shaking: mass error " << shaking.mass_pct << " % > 2 %";
     EXPECT_LE(shaking.com_mm, 10.0) << name << ", fast shaking: CoM error " << shaking.com_mm << " mm > 10 mm";
