@@ -27,6 +27,32 @@ using MatP = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxBaryce
 using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBarycentricParams, 1>;
 using Regressor = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxBarycentricParams>;
 
+/// The inverse of a symmetric positive definite matrix from its Cholesky factor (A = L·Lᵀ):
+/// A⁻¹ = L⁻ᵀ·L⁻¹, by forward substitution and a product in plain loops. At these sizes the
+/// blocked triangular solve's packing costs more than its arithmetic.
+inline void InverseFromCholesky(const Eigen::LLT<MatP>& llt, MatP* inverse, MatP* scratch) {
+  const MatP& L = llt.matrixLLT();  // L in the lower triangle
+  const int n = static_cast<int>(L.rows());
+  MatP& W = *scratch;  // L⁻¹, lower triangular
+  W.setZero(n, n);
+  for (int j = 0; j < n; ++j) {
+    W(j, j) = 1.0 / L(j, j);
+    for (int i = j + 1; i < n; ++i) {
+      double sum = 0.0;
+      for (int k = j; k < i; ++k) sum += L(i, k) * W(k, j);
+      W(i, j) = -sum / L(i, i);
+    }
+  }
+  inverse->resize(n, n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = j; i < n; ++i) {
+      double sum = 0.0;
+      for (int k = i; k < n; ++k) sum += W(k, i) * W(k, j);
+      (*inverse)(i, j) = (*inverse)(j, i) = sum;
+    }
+  }
+}
+
 /// Information sums of samples, the force rows and the torque rows apart (each group is weighted
 /// by its own noise level).
 struct Sums {
@@ -82,10 +108,10 @@ struct Sums {
   }
   // Residual sums of squares of each group at θ.
   double ForceRss(const VecP& th) const {
-    return std::max(0.0, force_yy - 2 * th.dot(force_rhs) + th.dot(force_info * th));
+    return std::max(0.0, force_yy - 2 * th.dot(force_rhs) + th.dot(force_info.lazyProduct(th)));
   }
   double TorqueRss(const VecP& th) const {
-    return std::max(0.0, torque_yy - 2 * th.dot(torque_rhs) + th.dot(torque_info * th));
+    return std::max(0.0, torque_yy - 2 * th.dot(torque_rhs) + th.dot(torque_info.lazyProduct(th)));
   }
 };
 
@@ -143,7 +169,7 @@ struct BarycentricModel {
   double StandardisedInnovation(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y, const VecP& theta,
                                 const MatP& covariance, double force_var, double torque_var,
                                 const Eigen::Vector3d& com) const {
-    const Eigen::Matrix<double, 6, 1> e = y - phi * theta;
+    const Eigen::Matrix<double, 6, 1> e = y - phi.lazyProduct(theta);
     const Regressor phi_p = phi.lazyProduct(covariance);
     Eigen::Matrix<double, 6, 6> S = phi_p.lazyProduct(phi.transpose());
     S.diagonal().head<3>().array() += force_var;
@@ -256,7 +282,7 @@ struct KeptBias {
   double t = 0.0;   // the time the estimate stands for
   VecP mean;        // of the bias block of θ
   MatP covariance;  // of it, at t
-  MatP aged;        // scratch
+  MatP aged, inverse, scratch;  // scratch
   Eigen::LLT<MatP> llt;
 
   /// The time a constant-bias fit over a load held from `since` to `until` stands for: the fit
@@ -281,10 +307,9 @@ struct KeptBias {
     aged.diagonal() += walk_variance * std::max(0.0, now - t);
     llt.compute(aged);
     if (llt.info() != Eigen::Success) return;
-    auto block = info->bottomRightCorner(b, b);
-    block.setIdentity();
-    llt.solveInPlace(block);
-    rhs->tail(b).noalias() = info->bottomRightCorner(b, b) * mean;
+    InverseFromCholesky(llt, &inverse, &scratch);
+    info->bottomRightCorner(b, b) = inverse;
+    rhs->tail(b).noalias() = inverse.lazyProduct(mean);
   }
 };
 

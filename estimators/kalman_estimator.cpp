@@ -128,7 +128,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     // Update, in Joseph form: the prior is broad (100 kg) and the data tells the mass to grams, a
     // range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic, loses
     // accuracy to cancellation.
-    const Vector6 e = y - phi * st.theta;
+    const Vector6 e = y - phi.lazyProduct(st.theta);
     // Coefficient-wise products throughout: at these sizes the blocked kernels' packing costs
     // more than the arithmetic.
     const Regressor PhiP = phi.lazyProduct(st.covariance);  // 6 × p
@@ -137,7 +137,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     S.diagonal().tail<3>().array() += st.torque_var;
     const Eigen::LLT<Matrix6> llt(S);
     const Regressor gain_t = llt.solve(PhiP);  // Kᵀ = S⁻¹ Φ P
-    st.theta.noalias() += gain_t.transpose() * e;
+    st.theta.noalias() += gain_t.transpose().lazyProduct(e);
     MatP ikh = -gain_t.transpose().lazyProduct(phi);
     ikh.diagonal().array() += 1.0;
     const MatP ikh_p = ikh.lazyProduct(st.covariance);
@@ -150,7 +150,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
     // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself.
-    const Vector6 residual = y - phi * st.theta;
+    const Vector6 residual = y - phi.lazyProduct(st.theta);
     const Regressor phi_p = phi.lazyProduct(st.covariance);
     const Matrix6 explained = phi_p.lazyProduct(phi.transpose());
     const double excess_f = residual.head<3>().squaredNorm() + explained.diagonal().head<3>().sum();
@@ -197,9 +197,8 @@ class KalmanEstimator final : public LinearEstimatorBase {
     st.info.diagonal().array() += model_.prior_std.head(p).cwiseAbs2().cwiseInverse().array();
     st.llt.compute(st.info);
     if (st.llt.info() != Eigen::Success) return;
-    st.covariance.setIdentity(p, p);
-    st.llt.solveInPlace(st.covariance);
-    st.theta.noalias() = st.covariance * st.rhs;
+    InverseFromCholesky(st.llt, &st.covariance, &st.kept_info);
+    st.theta.noalias() = st.covariance.lazyProduct(st.rhs);
     st.built_force_var = st.force_var;
     st.built_torque_var = st.torque_var;
   }

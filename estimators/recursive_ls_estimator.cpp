@@ -80,7 +80,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     VecP kept_rhs;
     VecP theta;
     MatP covariance;
-    MatP system, shifted;  // scratch: the whitened information, and its inverse
+    MatP system, shifted, scratch;  // scratch: the whitened information, and its inverse
     Eigen::LLT<MatP> llt;
     Eigen::SelfAdjointEigenSolver<MatP> eigen;
     double pooled_force_rss = 0.0, pooled_torque_rss = 0.0;  // of earlier loads
@@ -166,8 +166,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     // system less the identity has a Cholesky factor exactly when it holds.
     st.llt.compute(st.system);
     if (st.llt.info() == Eigen::Success) {
-      st.shifted.setIdentity(params_, params_);
-      st.llt.solveInPlace(st.shifted);
+      InverseFromCholesky(st.llt, &st.shifted, &st.scratch);
       bool all_seen = st.shifted.trace() < 1.0;
       if (!all_seen) {
         st.covariance = st.system;
@@ -177,7 +176,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
       if (all_seen) {
         st.seen = params_;
         st.covariance = prior_std_.asDiagonal() * st.shifted * prior_std_.asDiagonal();
-        st.theta.noalias() = st.covariance * rhs;
+        st.theta.noalias() = st.covariance.lazyProduct(rhs);
         return;
       }
     }
