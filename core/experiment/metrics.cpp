@@ -169,13 +169,20 @@ nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& sta
     if (!plant.payload_events.empty()) metrics["zmp_return_error_m"] = (last - ref).norm();
     if (series.support.size() == t.size()) {
       const std::vector<double> x = MovingAverage(t, zmp.x, 0.02), y = MovingAverage(t, zmp.y, 0.02);
-      double margin = std::numeric_limits<double>::infinity();
+      // A row with no support (no foot carries 5 %: in flight, or fallen onto something else)
+      // has no margin to measure: its time is counted apart, so that one such row neither hides
+      // the margin of the others nor passes unseen.
+      double margin = std::numeric_limits<double>::infinity(), unsupported = 0.0;
       for (std::size_t r = 0; r < t.size(); ++r) {
-        if (t[r] >= count_from) {
+        if (t[r] < count_from) continue;
+        if (series.support[r].empty()) {
+          unsupported += r > 0 ? t[r] - t[r - 1] : 0.0;
+        } else {
           margin = std::min(margin, SignedDistanceToPolygon(series.support[r], Eigen::Vector2d(x[r], y[r])));
         }
       }
       if (std::isfinite(margin)) metrics["zmp_margin_min_m"] = margin;
+      metrics["zmp_unsupported_s"] = unsupported;
     }
   }
 
