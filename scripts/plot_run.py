@@ -20,6 +20,9 @@ direction, from metrics.json or from the basket's position at t = 0) gives the p
 The reference is each quantity's mean over 1.0-2.5 s (the first sample when the run is shorter),
 as in metrics.json. Any other run gets plot_overview.png: zmp_x and true_com_x (and the y
 components unless they are all zero, and the payload mass when there is one) over time.
+A walking run (walking.csv and footsteps.csv, written when the controller reports a footstep plan)
+also gets plot_walking.png: a top view of the footsteps, planned and landed, with the ZMP and CoM
+paths, and the ZMP's margin to the support polygon's edge over time.
 
 Each PNG is written to a temporary name and renamed. The written paths are printed, one a line.
 Exit codes: 0, 2 when the folder's files cannot be plotted (bad input), 1 for any other failure.
@@ -285,6 +288,63 @@ def plot_generic_run(run_dir, trace, metrics, spec, dpi):
     return written
 
 
+def read_footsteps(path):
+    """footsteps.csv of a walking run as a list of dicts of floats."""
+    with open(path, newline="") as f:
+        reader = csv.DictReader(f)
+        steps = []
+        for line_number, row in enumerate(reader, start=2):
+            try:
+                steps.append({k: float(v) for k, v in row.items()})
+            except (TypeError, ValueError) as error:
+                raise PlotError(f"{path}:{line_number}: {error}")
+    return steps
+
+
+def plot_walking(run_dir, metrics, spec, dpi, written):
+    """plot_walking.png: the top view of the footsteps (planned and landed) with the ZMP and CoM
+    paths, and the ZMP's support margin over time."""
+    walk = read_trace(os.path.join(run_dir, "walking.csv"),
+                      ["t", "zmp_x", "zmp_y", "zmp_margin", "com_x", "com_y", "com_ref_x", "com_ref_y"])
+    steps = read_footsteps(os.path.join(run_dir, "footsteps.csv"))
+    fig, (top, margin) = plt.subplots(2, 1, figsize=(8, 8), layout="constrained",
+                                      gridspec_kw={"height_ratios": [3, 1.2]})
+    top.plot(walk["zmp_x"], walk["zmp_y"], color="tab:blue", lw=0.7, label="measured ZMP (20 ms mean)")
+    top.plot(walk["com_x"], walk["com_y"], color="black", lw=1.4, label="true CoM")
+    if any(not math.isnan(v) for v in walk["com_ref_x"]):
+        top.plot(walk["com_ref_x"], walk["com_ref_y"], color="tab:purple", lw=1.0, ls="--",
+                 label="CoM reference (pattern)")
+    colours = {0: "tab:red", 1: "tab:green"}
+    for i, step in enumerate(steps):
+        colour = colours.get(int(step["foot"]), "tab:gray")
+        top.plot(step["planned_x"], step["planned_y"], marker="s", ms=9, mfc="none", mec=colour, ls="none",
+                 label="planned footstep" if i == 0 else None)
+        if step["completed"] == 1 and not math.isnan(step["landed_x"]):
+            top.plot(step["landed_x"], step["landed_y"], marker="x", ms=7, color=colour, ls="none",
+                     label="landed sole centre" if i == 0 else None)
+        top.annotate(str(int(step["step"])), (step["planned_x"], step["planned_y"]), textcoords="offset points",
+                     xytext=(6, 6), fontsize=7, color=colour)
+    top.set_aspect("equal", adjustable="datalim")
+    top.set_xlabel("x [m]")
+    top.set_ylabel("y [m]")
+    top.grid(alpha=0.3)
+    top.legend(fontsize=7, loc="best")
+    t = walk["t"]
+    margin.plot(t, [1000.0 * v for v in walk["zmp_margin"]], color="tab:blue", lw=0.8)
+    margin.axhline(0.0, color="black", lw=0.8)
+    margin.axhline(10.0, color="tab:gray", lw=0.8, ls=":")
+    for step in steps:
+        margin.axvline(step["loaded_t"], color=colours.get(int(step["foot"]), "tab:gray"), lw=0.5, alpha=0.5)
+    if "zmp_margin_min_m" in metrics:
+        margin.set_title(f"ZMP margin to the support polygon's edge: smallest {1000.0 * metrics['zmp_margin_min_m']:.1f} mm "
+                         f"(from 1 s; dotted: 10 mm; vertical: each footstep loaded)", fontsize=8)
+    margin.set_xlabel("time [s]")
+    margin.set_ylabel("margin [mm]")
+    margin.grid(alpha=0.3)
+    fig.suptitle(title_text(spec, run_dir), fontsize=9)
+    save(fig, run_dir, "plot_walking.png", dpi, written)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_dir")
@@ -308,6 +368,8 @@ def main():
             written = plot_load_run(args.run_dir, trace, metrics, spec, u, args.dpi)
         else:
             written = plot_generic_run(args.run_dir, trace, metrics, spec, args.dpi)
+        if all(os.path.exists(os.path.join(args.run_dir, f)) for f in ("walking.csv", "footsteps.csv")):
+            plot_walking(args.run_dir, metrics, spec, args.dpi, written)
     except PlotError as error:
         # Exit code 2: the folder's files are bad input, which `counterpoise plot` reports as such.
         print(f"plot_run.py: {error}", file=sys.stderr)

@@ -122,7 +122,66 @@ Planar Split(const std::vector<Eigen::Vector2d>& channel) {
   return p;
 }
 
+// The margin of each row's averaged ZMP; NaN for a row without support (no foot carries 5 %).
+std::vector<double> SupportMargins(const MetricSeries& series, const std::vector<double>& x, const std::vector<double>& y) {
+  std::vector<double> margins(series.t.size(), NAN);
+  for (std::size_t r = 0; r < series.t.size(); ++r) {
+    if (!series.support[r].empty()) margins[r] = SignedDistanceToPolygon(series.support[r], Eigen::Vector2d(x[r], y[r]));
+  }
+  return margins;
+}
+
+// A footstep counts once its foot carries weight at the time the plan has loaded it, and the
+// ones after a step that fails do not. The place is measured against the plan from where each
+// foot started, so that the plan's and the plant's standing differ by nothing that counts.
+std::vector<WalkingRecord::Step> Footsteps(const MetricSeries& series, const WalkingPlanInfo& walk) {
+  std::vector<WalkingRecord::Step> steps;
+  const std::vector<double>& t = series.t;
+  bool failed = false;
+  for (const PlannedFootstep& planned : walk.footsteps) {
+    WalkingRecord::Step step;
+    step.foot = planned.foot;
+    step.loaded = planned.loaded;
+    const auto f = static_cast<std::size_t>(planned.foot);
+    Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();
+    if (!series.foot_centre.empty() && f < series.foot_centre.front().size() && f < walk.initial_sole_centre.size()) {
+      start_offset = series.foot_centre.front()[f] - walk.initial_sole_centre[f];
+    }
+    step.planned = planned.position + start_offset;
+    const auto row = std::lower_bound(t.begin(), t.end(), planned.loaded) - t.begin();
+    if (!failed && row < static_cast<std::ptrdiff_t>(t.size()) && f < series.foot_centre[row].size() &&
+        f < walk.initial_sole_centre.size() && series.foot_carrying[row][f]) {
+      step.completed = true;
+      step.landed = series.foot_centre[row][f];
+    } else {
+      failed = true;
+    }
+    steps.push_back(step);
+  }
+  return steps;
+}
+
 }  // namespace
+
+WalkingRecord CalcWalkingRecord(const MetricSeries& series, const WalkingPlanInfo& walk) {
+  WalkingRecord record;
+  const std::vector<double>& t = series.t;
+  if (t.empty() || series.support.size() != t.size()) return record;
+  const Planar zmp = Split(series.zmp);
+  const std::vector<double> x = MovingAverage(t, zmp.x, 0.02), y = MovingAverage(t, zmp.y, 0.02);
+  const std::vector<double> margins = SupportMargins(series, x, y);
+  for (std::size_t r = 0; r < t.size(); ++r) {
+    WalkingRecord::Row row;
+    row.t = t[r];
+    row.zmp = Eigen::Vector2d(x[r], y[r]);
+    row.margin = margins[r];
+    if (r < series.com.size()) row.com = series.com[r];
+    row.com_reference = r < series.com_reference.size() ? series.com_reference[r] : Eigen::Vector2d::Constant(NAN);
+    record.rows.push_back(row);
+  }
+  if (series.foot_centre.size() == t.size()) record.steps = Footsteps(series, walk);
+  return record;
+}
 
 nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& status, const PlantInfo& plant,
                               double duration, const WalkingPlanInfo* walk) {
@@ -169,16 +228,17 @@ nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& sta
     if (!plant.payload_events.empty()) metrics["zmp_return_error_m"] = (last - ref).norm();
     if (series.support.size() == t.size()) {
       const std::vector<double> x = MovingAverage(t, zmp.x, 0.02), y = MovingAverage(t, zmp.y, 0.02);
+      const std::vector<double> margins = SupportMargins(series, x, y);
       // A row with no support (no foot carries 5 %: in flight, or fallen onto something else)
       // has no margin to measure: its time is counted apart, so that one such row neither hides
       // the margin of the others nor passes unseen.
       double margin = std::numeric_limits<double>::infinity(), unsupported = 0.0;
       for (std::size_t r = 0; r < t.size(); ++r) {
         if (t[r] < count_from) continue;
-        if (series.support[r].empty()) {
+        if (std::isnan(margins[r])) {
           unsupported += r > 0 ? t[r] - t[r - 1] : 0.0;
         } else {
-          margin = std::min(margin, SignedDistanceToPolygon(series.support[r], Eigen::Vector2d(x[r], y[r])));
+          margin = std::min(margin, margins[r]);
         }
       }
       if (std::isfinite(margin)) metrics["zmp_margin_min_m"] = margin;
@@ -187,19 +247,11 @@ nlohmann::json ComputeMetrics(const MetricSeries& series, const PlantStatus& sta
   }
 
   if (walk != nullptr && !walk->footsteps.empty() && series.foot_centre.size() == t.size()) {
-    // A footstep counts once its foot carries weight at the time the plan has loaded it, and the
-    // ones after a step that fails do not. The place is measured against the plan from where each
-    // foot started, so that the plan's and the plant's standing differ by nothing that counts.
     int completed = 0;
     double error = 0.0;
-    for (const PlannedFootstep& step : walk->footsteps) {
-      const auto row = std::lower_bound(t.begin(), t.end(), step.loaded) - t.begin();
-      if (row == static_cast<std::ptrdiff_t>(t.size())) break;
-      const std::vector<Eigen::Vector2d>& centre = series.foot_centre[row];
-      const auto f = static_cast<std::size_t>(step.foot);
-      if (f >= centre.size() || f >= walk->initial_sole_centre.size() || !series.foot_carrying[row][f]) break;
-      const Eigen::Vector2d start_offset = series.foot_centre.front()[f] - walk->initial_sole_centre[f];
-      error = std::max(error, (centre[f] - start_offset - step.position).norm());
+    for (const WalkingRecord::Step& step : Footsteps(series, *walk)) {
+      if (!step.completed) break;
+      error = std::max(error, (step.landed - step.planned).norm());
       ++completed;
     }
     metrics["steps_completed"] = completed;

@@ -40,6 +40,30 @@ double MeanOver(const std::vector<double>& t, const std::vector<double>& values,
 /// `values` smoothed by a trailing moving average over `window` seconds.
 std::vector<double> MovingAverage(const std::vector<double>& t, const std::vector<double>& values, double window);
 
+/// A walk as the metrics see it, row by row and footstep by footstep: what `walking.csv` and
+/// `footsteps.csv` of a walking run hold, and what its plots draw.
+struct WalkingRecord {
+  struct Row {
+    double t = 0.0;
+    Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  ///< measured, after the 20 ms moving average [m]
+    double margin = 0.0;  ///< signed distance to the support polygon's edge; NaN without support [m]
+    Eigen::Vector2d com = Eigen::Vector2d::Zero();            ///< true CoM, ground projection [m]
+    Eigen::Vector2d com_reference = Eigen::Vector2d::Zero();  ///< NaN where the controller follows none [m]
+  };
+  struct Step {
+    int foot = 0;
+    Eigen::Vector2d planned = Eigen::Vector2d::Zero();  ///< where the plan puts it, from where the foot started [m]
+    double loaded = 0.0;                                ///< when the plan has loaded it [s]
+    bool completed = false;                             ///< its foot carries weight then, and every step before did
+    Eigen::Vector2d landed = Eigen::Vector2d::Constant(NAN);  ///< the sole centre then; NaN unless completed [m]
+  };
+  std::vector<Row> rows;
+  std::vector<Step> steps;
+};
+
+/// The record of a walk (no steps for a controller that reports no plan).
+WalkingRecord CalcWalkingRecord(const MetricSeries& series, const WalkingPlanInfo& walk);
+
 /// Time windows of the payload schedule that the metrics use.
 struct ScheduleWindows {
   double reference_start = 1.0, reference_end = 2.5;  ///< quiet standing before the first load

@@ -133,6 +133,28 @@ const std::vector<std::string> kWristColumns = {
     "t",  "fx", "fy", "fz", "tx", "ty", "tz", "gx",  "gy",  "gz",
     "ax", "ay", "az", "wx", "wy", "wz", "dwx", "dwy", "dwz"};
 
+// A walking run's record, for its plots: the averaged ZMP, its support margin, the CoM and its
+// reference row by row (walking.csv), and each footstep planned and landed (footsteps.csv); nan
+// where a row has no value (no support, no reference, a step not taken).
+void WriteWalkingFiles(const WalkingRecord& record, const ResultFolder& folder) {
+  CsvWriter rows(folder.TemporaryPath("walking.csv"),
+                 {"t", "zmp_x", "zmp_y", "zmp_margin", "com_x", "com_y", "com_ref_x", "com_ref_y"});
+  for (const WalkingRecord::Row& r : record.rows) {
+    rows.Write({r.t, r.zmp.x(), r.zmp.y(), r.margin, r.com.x(), r.com.y(), r.com_reference.x(), r.com_reference.y()});
+  }
+  rows.Close();
+  folder.Commit("walking.csv");
+  CsvWriter steps(folder.TemporaryPath("footsteps.csv"),
+                  {"step", "foot", "loaded_t", "planned_x", "planned_y", "completed", "landed_x", "landed_y"});
+  for (std::size_t i = 0; i < record.steps.size(); ++i) {
+    const WalkingRecord::Step& s = record.steps[i];
+    steps.Write({static_cast<double>(i + 1), static_cast<double>(s.foot), s.loaded, s.planned.x(), s.planned.y(),
+                 s.completed ? 1.0 : 0.0, s.landed.x(), s.landed.y()});
+  }
+  steps.Close();
+  folder.Commit("footsteps.csv");
+}
+
 void AppendWristRow(const WristSample& s, std::vector<double>* row) {
   const double nan = std::nan("");
   row->clear();
@@ -436,6 +458,7 @@ RunSummary RunExperiment(const ExperimentConfig& config, const RunOptions& optio
     metrics["sensor_readings_repaired"] = counts.sensor_repairs;
     metrics["zmp_readings_invalid"] = counts.zmp_invalid;
     folder.WriteFile("metrics.json", metrics.dump(2) + "\n");
+    if (!walk.footsteps.empty()) WriteWalkingFiles(CalcWalkingRecord(series, walk), folder);
 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     manifest.json()["wall_time_s"] = wall;

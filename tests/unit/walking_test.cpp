@@ -4,6 +4,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+#include <filesystem>
+
 #include "core/experiment/runner.h"
 #include "test_util.h"
 
@@ -20,6 +23,30 @@ TEST(Walking, MahruWalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
   const nlohmann::json metrics = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
   EXPECT_EQ(metrics.at("steps_completed").get<int>(), 10);
   EXPECT_LT(metrics.at("footstep_error_max_m").get<double>(), 0.01);
+
+  // The record the plots draw: the same steps and the same margin as the metrics.
+  const testing::CsvTable steps = testing::ReadCsv(dir / "out/footsteps.csv");
+  ASSERT_EQ(steps.rows.size(), 10u);
+  double error = 0.0;
+  for (std::size_t i = 0; i < steps.rows.size(); ++i) {
+    EXPECT_EQ(steps.At(i, "completed"), 1) << "step " << i + 1;
+    error = std::max(error, std::hypot(steps.At(i, "landed_x") - steps.At(i, "planned_x"),
+                                       steps.At(i, "landed_y") - steps.At(i, "planned_y")));
+  }
+  EXPECT_NEAR(error, metrics.at("footstep_error_max_m").get<double>(), 1e-6);
+  const testing::CsvTable walk = testing::ReadCsv(dir / "out/walking.csv");
+  double margin = INFINITY;
+  for (std::size_t i = 0; i < walk.rows.size(); ++i) {
+    if (walk.At(i, "t") >= 1.0 && std::isfinite(walk.At(i, "zmp_margin"))) margin = std::min(margin, walk.At(i, "zmp_margin"));
+  }
+  EXPECT_NEAR(margin, metrics.at("zmp_margin_min_m").get<double>(), 1e-6);
+
+  const auto plot = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " plot " + (dir / "out").string() + " --dpi 50");
+  if (plot.exit_code == 0) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "out/plot_walking.png")) << plot.output;
+  } else {
+    EXPECT_NE(plot.output.find("matplotlib"), std::string::npos) << plot.output;  // only without it
+  }
 }
 
 }  // namespace
