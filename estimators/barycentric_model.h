@@ -28,27 +28,25 @@ using VecP = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxBarycentricParams, 
 using Regressor = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxBarycentricParams>;
 
 /// The inverse of a symmetric positive definite matrix from its Cholesky factor (A = L·Lᵀ):
-/// A⁻¹ = L⁻ᵀ·L⁻¹, by forward substitution and a product in plain loops. At these sizes the
-/// blocked triangular solve's packing costs more than its arithmetic.
+/// A⁻¹ = L⁻ᵀ·L⁻¹, by forward substitution column by column and dot products of columns. At these
+/// sizes the blocked triangular solve's packing costs more than its arithmetic, and the
+/// column-wise updates keep the arithmetic in contiguous, vectorisable runs.
 inline void InverseFromCholesky(const Eigen::LLT<MatP>& llt, MatP* inverse, MatP* scratch) {
   const MatP& L = llt.matrixLLT();  // L in the lower triangle
-  const int n = static_cast<int>(L.rows());
+  const Eigen::Index n = L.rows();
   MatP& W = *scratch;  // L⁻¹, lower triangular
-  W.setZero(n, n);
-  for (int j = 0; j < n; ++j) {
-    W(j, j) = 1.0 / L(j, j);
-    for (int i = j + 1; i < n; ++i) {
-      double sum = 0.0;
-      for (int k = j; k < i; ++k) sum += L(i, k) * W(k, j);
-      W(i, j) = -sum / L(i, i);
+  W.setIdentity(n, n);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index k = j; k < n; ++k) {
+      W(k, j) /= L(k, k);
+      const Eigen::Index rest = n - k - 1;
+      if (rest > 0) W.col(j).segment(k + 1, rest) -= W(k, j) * L.col(k).segment(k + 1, rest);
     }
   }
   inverse->resize(n, n);
-  for (int j = 0; j < n; ++j) {
-    for (int i = j; i < n; ++i) {
-      double sum = 0.0;
-      for (int k = i; k < n; ++k) sum += W(k, i) * W(k, j);
-      (*inverse)(i, j) = (*inverse)(j, i) = sum;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    for (Eigen::Index i = j; i < n; ++i) {
+      (*inverse)(i, j) = (*inverse)(j, i) = W.col(i).tail(n - i).dot(W.col(j).tail(n - i));
     }
   }
 }
@@ -62,6 +60,7 @@ struct Sums {
   double count = 0.0;  // samples (weighted, with forgetting)
 
   void Clear(int p) {
+    if (count == 0.0 && force_info.rows() == p) return;  // already empty: count 0 only when zeroed
     force_info.setZero(p, p);
     torque_info.setZero(p, p);
     force_rhs.setZero(p);
@@ -164,21 +163,38 @@ struct BarycentricModel {
     if (drift) phi.block<6, 6>(0, drift_at) = tau * Eigen::Matrix<double, 6, 6>::Identity();
   }
 
-  /// The innovation y − Φθ along the direction a change of mass (the CoM kept) moves the wrench,
-  /// standardised by its predictive covariance Φ·P·Φᵀ + noise: N(0, 1) while the load is the fit's.
+  /// A sample's prediction from θ and its covariance P: the innovation e = y − Φθ, Φ·P, and the
+  /// predictive covariance S = Φ·P·Φᵀ + noise with its factor. A filter's update reuses it.
+  struct Prediction {
+    Eigen::Matrix<double, 6, 1> e;
+    Regressor phi_p;
+    Eigen::Matrix<double, 6, 6> S;
+    Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt;
+  };
+  void Predict(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y, const VecP& theta, const MatP& covariance,
+               double force_var, double torque_var, Prediction* out) const {
+    out->e = y - phi.lazyProduct(theta);
+    out->phi_p = phi.lazyProduct(covariance);
+    out->S = out->phi_p.lazyProduct(phi.transpose());
+    out->S.diagonal().head<3>().array() += force_var;
+    out->S.diagonal().tail<3>().array() += torque_var;
+    out->llt.compute(out->S);
+  }
+
+  /// The innovation along the direction a change of mass (the CoM kept) moves the wrench,
+  /// standardised by its predictive covariance: N(0, 1) while the load is the fit's.
+  double StandardisedInnovation(const Prediction& p, const Regressor& phi, const Eigen::Vector3d& com) const {
+    const Eigen::Matrix<double, 6, 1> d = phi.col(0) + phi.middleCols<3>(1) * com;
+    const Eigen::Matrix<double, 6, 1> Sd = p.llt.solve(d);
+    const double dSd = d.dot(Sd);
+    return dSd > 0 ? Sd.dot(p.e) / std::sqrt(dSd) : 0.0;
+  }
   double StandardisedInnovation(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y, const VecP& theta,
                                 const MatP& covariance, double force_var, double torque_var,
                                 const Eigen::Vector3d& com) const {
-    const Eigen::Matrix<double, 6, 1> e = y - phi.lazyProduct(theta);
-    const Regressor phi_p = phi.lazyProduct(covariance);
-    Eigen::Matrix<double, 6, 6> S = phi_p.lazyProduct(phi.transpose());
-    S.diagonal().head<3>().array() += force_var;
-    S.diagonal().tail<3>().array() += torque_var;
-    const Eigen::Matrix<double, 6, 1> d = phi.col(0) + phi.middleCols<3>(1) * com;
-    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(S);
-    const Eigen::Matrix<double, 6, 1> Sd = llt.solve(d);
-    const double dSd = d.dot(Sd);
-    return dSd > 0 ? Sd.dot(e) / std::sqrt(dSd) : 0.0;
+    Prediction p;
+    Predict(phi, y, theta, covariance, force_var, torque_var, &p);
+    return StandardisedInnovation(p, phi, com);
   }
 
   /// The estimate from θ and its covariance: the mass (valid once its std is under

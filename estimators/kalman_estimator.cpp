@@ -66,6 +66,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     double up_excess[3] = {0, 0, 0}, down_excess[3] = {0, 0, 0};  // force, torque, samples
     Sums up, down;  // the samples since each side left zero, for the new load on an alarm
     Sums load;      // the samples since the load began, for a refit at a new noise level
+    BarycentricModel::Prediction prediction;  // scratch: the sample's
     Sums sample;    // scratch: the last sample's
     KeptBias kept;  // the bias as the filter had it at the last change of load
     MatP kept_info, info;  // scratch
@@ -101,7 +102,9 @@ class KalmanEstimator final : public LinearEstimatorBase {
     if (!std::isnan(st.last_t)) st.covariance.diagonal() += walk_var_ * std::max(0.0, s.t - st.last_t);
     st.last_t = s.t;
 
-    st.z = model_.StandardisedInnovation(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, DetectorCom(st));
+    BarycentricModel::Prediction& pred = st.prediction;
+    model_.Predict(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, &pred);
+    st.z = model_.StandardisedInnovation(pred, phi, DetectorCom(st));
     const bool up_fresh = st.detector.up <= 0, down_fresh = st.detector.down <= 0;
     const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
     st.sample.Set(phi, y);
@@ -119,29 +122,31 @@ class KalmanEstimator final : public LinearEstimatorBase {
       Restart(st, st.detector.alarm_side > 0 ? st.up : st.down);
       st.up.Clear(model_.params);
       st.down.Clear(model_.params);
+      model_.Predict(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, &pred);  // from the new load
     } else {
-      st.up.Add(st.sample);
-      st.down.Add(st.sample);
+      // A side back at zero starts again at the next sample (fresh): its sums need not grow.
+      if (st.detector.up > 0) st.up.Add(st.sample);
+      if (st.detector.down > 0) st.down.Add(st.sample);
     }
     st.load.Add(st.sample);
 
     // Update, in Joseph form: the prior is broad (100 kg) and the data tells the mass to grams, a
     // range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic, loses
     // accuracy to cancellation.
-    const Vector6 e = y - phi.lazyProduct(st.theta);
     // Coefficient-wise products throughout: at these sizes the blocked kernels' packing costs
-    // more than the arithmetic.
-    const Regressor PhiP = phi.lazyProduct(st.covariance);  // 6 × p
-    Matrix6 S = PhiP.lazyProduct(phi.transpose());
-    S.diagonal().head<3>().array() += st.force_var;
-    S.diagonal().tail<3>().array() += st.torque_var;
-    const Eigen::LLT<Matrix6> llt(S);
-    const Regressor gain_t = llt.solve(PhiP);  // Kᵀ = S⁻¹ Φ P
-    st.theta.noalias() += gain_t.transpose().lazyProduct(e);
-    MatP ikh = -gain_t.transpose().lazyProduct(phi);
-    ikh.diagonal().array() += 1.0;
-    const MatP ikh_p = ikh.lazyProduct(st.covariance);
-    MatP next = ikh_p.lazyProduct(ikh.transpose());
+    // more than the arithmetic. Φ·P, S and its factor are the prediction's.
+    const Regressor& PhiP = pred.phi_p;  // 6 × p
+    // S⁻¹ of fixed size, then a product: a triangular solve with p right-hand sides of dynamic
+    // number takes the blocked path, which costs more than this at p ≤ 22.
+    const Matrix6 s_inverse = pred.llt.solve(Matrix6::Identity());
+    const Regressor gain_t = s_inverse.lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
+    st.theta.noalias() += gain_t.transpose().lazyProduct(pred.e);
+    // (I − KΦ)·P·(I − KΦ)ᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ)·Kᵀ: the same products in the
+    // Joseph form's order, at 18·p² multiplications where forming I − KΦ first costs 2·p³.
+    MatP next = st.covariance;
+    next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
+    const Regressor x_phi_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
+    next.noalias() -= x_phi_t.transpose().lazyProduct(gain_t);
     Eigen::Matrix<double, 6, 1> r;
     r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
     const Regressor r_gain = r.asDiagonal() * gain_t;
@@ -149,12 +154,15 @@ class KalmanEstimator final : public LinearEstimatorBase {
     st.covariance = 0.5 * (next + next.transpose());
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
-    // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself.
+    // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself. With
+    // M = Φ·P·Φᵀ, Φ·P⁺·Φᵀ = M − M·S⁻¹·M: 6 × 6 arithmetic, not another pass over P.
     const Vector6 residual = y - phi.lazyProduct(st.theta);
-    const Regressor phi_p = phi.lazyProduct(st.covariance);
-    const Matrix6 explained = phi_p.lazyProduct(phi.transpose());
-    const double excess_f = residual.head<3>().squaredNorm() + explained.diagonal().head<3>().sum();
-    const double excess_n = residual.tail<3>().squaredNorm() + explained.diagonal().tail<3>().sum();
+    Matrix6 M = pred.S;
+    M.diagonal() -= r;
+    const Matrix6 X = s_inverse * M;
+    const Vector6 explained = M.diagonal() - M.cwiseProduct(X.transpose()).rowwise().sum();
+    const double excess_f = residual.head<3>().squaredNorm() + explained.head<3>().sum();
+    const double excess_n = residual.tail<3>().squaredNorm() + explained.tail<3>().sum();
     if (!alarm) {  // the alarm's own sample belongs to the change
       st.force_excess += excess_f;
       st.torque_excess += excess_n;

@@ -126,14 +126,15 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
 
     st.z = model_.StandardisedInnovation(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, DetectorCom(st));
 
-    const bool up_fresh = st.detector.up <= 0, down_fresh = st.detector.down <= 0;
+    // Each side's sums hold the samples since it last left zero: this one too while the side is
+    // above zero or alarms, and none once it is back at zero.
     const bool alarm = st.detector.Feed(s.t, st.z, config_.change.false_alarms_per_hour);
-    if (up_fresh) st.up.Clear(params_);
-    if (down_fresh) st.down.Clear(params_);
+    const bool up_on = alarm ? st.detector.alarm_side > 0 : st.detector.up > 0;
+    const bool down_on = alarm ? st.detector.alarm_side < 0 : st.detector.down > 0;
     st.sample.Set(phi, y);
     st.load.Add(st.sample);
-    st.up.Add(st.sample);
-    st.down.Add(st.sample);
+    if (up_on) st.up.Add(st.sample);
+    if (down_on) st.down.Add(st.sample);
     if (alarm) Restart(st, st.detector.alarm_side > 0 ? st.up : st.down, st.detector.onset);
     if (st.detector.up <= 0) st.up.Clear(params_);
     if (st.detector.down <= 0) st.down.Clear(params_);
