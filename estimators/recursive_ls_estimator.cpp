@@ -156,9 +156,12 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
   // θ and its covariance, with the broad prior (centred at 0) only on the directions where the
   // data's whitened information is below the prior's.
   void Solve(State& st) const {
-    VecP rhs(params_);
-    Information(st, st.load, st.force_var, st.torque_var, &st.system, &rhs);
-    st.system = prior_std_.asDiagonal() * st.system * prior_std_.asDiagonal();
+    // The whitened information in one pass over the sums.
+    const Sums& sums = st.load;
+    const VecP rhs = sums.force_rhs / st.force_var + sums.torque_rhs / st.torque_var + st.kept_rhs;
+    st.system.noalias() = prior_std_.asDiagonal() *
+                          (sums.force_info / st.force_var + sums.torque_info / st.torque_var + st.kept_info) *
+                          prior_std_.asDiagonal();
     // Where the data knows more than the prior in every direction (every eigenvalue above 1, so
     // the system less the identity is positive definite), the prior drops out and the covariance
     // is the inverse of the information: two Cholesky factorisations instead of the eigensystem.
