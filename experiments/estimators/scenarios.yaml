@@ -111,8 +111,9 @@ simulations:
 # bias of 5–20 N and 0.2–1 N·m, noise above the configured sigma (0.1 N, 0.005 N·m) and readings
 # quantised. Each estimator runs with tool.source: none and, where it has the key,
 # estimate_bias: true; scored over the last pose: the mass, and the CoM on the axes observed.
-# At 1 Hz a pose is one sample: 30 of them leave the mass a posterior std of 5 g (0.43 %), against
-# which a 0.5 % criterion is luck; 90 bring it to about 0.25 %. At 1 kHz 30 poses are plenty.
+# At 1 Hz a pose is one sample: the mass's std is at least σ_f/(g·√N), 0.32 % with 30 poses,
+# against which a 0.5 % criterion is luck; 90 bring it to 0.18 % (docs/estimators.md). At 1 kHz
+# 30 poses are plenty.
 recordings:
   - name: poses_1Hz_bias
     log: {rate: 1, poses: 90, force_sigma: 0.2, torque_sigma: 0.01, force_quantum: 0.05, torque_quantum: 0.0025, seed: 1}
