@@ -105,6 +105,13 @@ struct Sums {
     torque_yy -= o.torque_yy;
     count -= o.count;
   }
+  /// The information of the samples at the noise variances of each group, plus `carried` (what
+  /// earlier loads said of the bias).
+  void Information(double force_var, double torque_var, const MatP& carried_info, const VecP& carried_rhs, MatP* info,
+                   VecP* rhs) const {
+    info->noalias() = force_info / force_var + torque_info / torque_var + carried_info;
+    rhs->noalias() = force_rhs / force_var + torque_rhs / torque_var + carried_rhs;
+  }
   // Residual sums of squares of each group at θ.
   double ForceRss(const VecP& th) const {
     return std::max(0.0, force_yy - 2 * th.dot(force_rhs) + th.dot(force_info.lazyProduct(th)));

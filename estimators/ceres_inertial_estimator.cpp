@@ -381,8 +381,7 @@ class CeresInertialEstimator final : public PayloadEstimator {
   // The information of the load's samples at the current noise levels, with what earlier loads
   // told about the bias, and the broad prior of barycentric_model.h on the bias (around 0).
   void Information(const State& st, MatP* info, VecP* rhs) const {
-    *info = st.load.force_info / st.force_var + st.load.torque_info / st.torque_var + st.kept_info;
-    *rhs = st.load.force_rhs / st.force_var + st.load.torque_rhs / st.torque_var + st.kept_rhs;
+    st.load.Information(st.force_var, st.torque_var, st.kept_info, st.kept_rhs, info, rhs);
     for (int i = kLoad; i < params_; ++i) (*info)(i, i) += 1.0 / (model_.prior_std[i] * model_.prior_std[i]);
   }
 

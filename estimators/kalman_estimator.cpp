@@ -200,8 +200,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
   void Refit(State& st, double now) const {
     const int p = model_.params;
     st.kept.Information(now, walk_var_.tail(p - model_.bias_at), p, &st.kept_info, &st.kept_rhs);
-    st.info = st.load.force_info / st.force_var + st.load.torque_info / st.torque_var + st.kept_info;
-    st.rhs = st.load.force_rhs / st.force_var + st.load.torque_rhs / st.torque_var + st.kept_rhs;
+    st.load.Information(st.force_var, st.torque_var, st.kept_info, st.kept_rhs, &st.info, &st.rhs);
     st.info.diagonal().array() += model_.prior_std.head(p).cwiseAbs2().cwiseInverse().array();
     st.llt.compute(st.info);
     if (st.llt.info() != Eigen::Success) return;

@@ -146,22 +146,12 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
   }
 
  private:
-  // The information of the data at the current noise levels, plus what earlier loads left.
-  void Information(const State& st, const Sums& sums, double force_var, double torque_var, MatP* info,
-                   VecP* rhs) const {
-    *info = sums.force_info / force_var + sums.torque_info / torque_var + st.kept_info;
-    *rhs = sums.force_rhs / force_var + sums.torque_rhs / torque_var + st.kept_rhs;
-  }
-
   // θ and its covariance, with the broad prior (centred at 0) only on the directions where the
   // data's whitened information is below the prior's.
   void Solve(State& st) const {
-    // The whitened information in one pass over the sums.
-    const Sums& sums = st.load;
-    const VecP rhs = sums.force_rhs / st.force_var + sums.torque_rhs / st.torque_var + st.kept_rhs;
-    st.system.noalias() = prior_std_.asDiagonal() *
-                          (sums.force_info / st.force_var + sums.torque_info / st.torque_var + st.kept_info) *
-                          prior_std_.asDiagonal();
+    VecP rhs(params_);
+    st.load.Information(st.force_var, st.torque_var, st.kept_info, st.kept_rhs, &st.system, &rhs);
+    st.system = prior_std_.asDiagonal() * st.system * prior_std_.asDiagonal();
     // Where the data knows more than the prior in every direction (every eigenvalue above 1, so
     // the system less the identity is positive definite), the prior drops out and the covariance
     // is the inverse of the information: two Cholesky factorisations instead of the eigensystem.
@@ -219,7 +209,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     st.load.Subtract(candidate);
     MatP info;
     VecP rhs;
-    Information(st, st.load, st.force_var, st.torque_var, &info, &rhs);
+    st.load.Information(st.force_var, st.torque_var, st.kept_info, st.kept_rhs, &info, &rhs);
     const VecP old_theta = SolveRegularised(info, rhs);
     const double share = 0.5 * std::min<double>(params_, 6 * st.load.count);
     const double force_rss = st.load.ForceRss(old_theta), torque_rss = st.load.TorqueRss(old_theta);
