@@ -11,6 +11,10 @@ experiment:
     type: simbody_humanoid
     simbody_humanoid:
       model: mahru
+      # The recordings the tables of docs/estimators.md were measured on. `kalman`'s score on
+      # fast_shaking depends on the log itself: on the one the default integrator makes, which is
+      # as close to a tight reference, it raises a false alarm (docs/estimators.md).
+      integrator: cvode_bdf
       # F/T noise as on the robot: sigma_f = 0.1 N, sigma_n = 0.005 N m.
       noise:
         ft_force: {white: 0.1, bias: 0}

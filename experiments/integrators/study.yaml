@@ -5,8 +5,9 @@
 # the logged samples (every 10 ms); wall and CPU times are those of the whole run.
 experiment: ../paper/fig6_control_augmentation.yaml
 duration: 10.0
-reference: {integrator: cvode_bdf, accuracy: 1.0e-8}
+reference: {integrator: cvode_bdf, accuracy: 1.0e-7}
 integrators:
+  linearly_implicit_bdf2: [1.0e-3, 1.0e-4, 1.0e-5]
   rosenbrock_euler: [1.0e-3, 1.0e-4, 1.0e-5]
   cvode_bdf: [1.0e-3, 1.0e-4, 1.0e-5, 1.0e-6]
   cpodes: [1.0e-3, 1.0e-4, 1.0e-5]

@@ -168,7 +168,7 @@ inline StictionContactConfig HardFloor() {
 
 struct HumanoidConfig {
   std::string model = "mahru";
-  std::string integrator = "cvode_bdf";
+  std::string integrator = "linearly_implicit_bdf2";
   std::string command_interpolation = "first_order_hold";
   double accuracy = 1e-4;
   double max_step = 0.0;
@@ -192,8 +192,8 @@ struct HumanoidConfig {
   void Visit(A& a) {
     a("model", model, Doc("a built-in model name (mahru, jvrc1) or a .urdf/.yaml path").NameOrPath());
     a("integrator", integrator,
-      Doc("time integrator: SUNDIALS CVODE (BDF, Newton, dense), a linearly implicit BDF2 or Euler "
-          "with one step a tick, or one of Simbody's (docs/integrators.md)")
+      Doc("time integrator: BDF2 or Euler from a linearly implicit step checked by Newton's iteration, one "
+          "step a tick; SUNDIALS CVODE (BDF, Newton, dense); or one of Simbody's (docs/integrators.md)")
           .OneOf(TimeStepperNames()));
     a("command_interpolation", command_interpolation,
       Doc("how servo targets follow the commands: ramp over one control period (applied one tick "

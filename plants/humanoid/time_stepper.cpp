@@ -284,27 +284,34 @@ class CvodeStepper final : public TimeStepper {
   long steps_before_ = 0, rhs_before_ = 0, jacobians_before_ = 0;
 };
 
-// Linearly implicit one-step-a-tick integrators on the SystemVector's unknowns: Euler
-// (`rosenbrock_euler`),
+// One-step-a-tick implicit integrators on the SystemVector's unknowns, whose Newton iteration
+// starts with the linearly implicit step: Euler (`rosenbrock_euler`),
 //   (I − h·J)·Δ = h·f(t_n, y_n),   y_{n+1} = y_n + Δ, projected,
-// and the variable-step BDF2 linearized the same way (`linearly_implicit_bdf2`, below in StepTo),
-// whose first step after a start or a restart is that Euler step. Both are L-stable, so the stiff
-// contact and servo modes are damped rather than resolved, and both need one right-hand side a
-// step: f(t_{n+1}, y_{n+1}) serves the error estimate and the next step, and, evaluated on the
-// state the plant hands out, it is the realization the sensors read at the tick (nothing is
-// realized twice). Euler damps a resolved oscillation too, by about (h·ω)²/2 a step: the robot's
-// settling on its soles (about 50 Hz) lost a fifth of its first swing, and the ZMP was up to 8 mm
-// off whether the Jacobian was fresh at every step or not; BDF2's damping is about (h·ω)⁴/4 a step
-// (docs/integrators.md). The step is checked against `accuracy` with the method's local
-// error, filtered through (I − b·h·J)⁻¹ (ErrorNorm), in the solver's weighted RMS norm; a failed
-// check forms a fresh Jacobian if the one in use has passed a step as long, otherwise it shortens
-// the step. The step is second order only with the Jacobian at y_n and no t in f beyond what J
-// sees: under fast commanded motion the Jacobian grows old within tens of milliseconds and the
-// servo ramps give f a ∂f/∂t the linearization leaves out, which costs accuracy there
-// (docs/integrators.md: cvode_bdf stays the default for it). J is a
-// finite-difference Jacobian over every unknown (whatever force elements add to the state), formed
-// at the start, after a restart, after a failed check and at most a second of 1 ms steps apart, as
-// cvode_bdf's backstop.
+// and the variable-step BDF2 linearized the same way (`linearly_implicit_bdf2`, the default; below
+// in StepTo), whose first step after a start or a restart is that Euler step. Both are L-stable,
+// so the stiff contact and servo modes are damped rather than resolved, and where the linear
+// model holds both need one right-hand side a step: f(t_{n+1}, y_{n+1}) serves the Newton check,
+// the error estimate and the next step, and, evaluated on the state the plant hands out, it is
+// the realization the sensors read at the tick (nothing is realized twice). Euler damps a
+// resolved oscillation too, by about (h·ω)²/2 a step: the robot's settling on its soles (about
+// 50 Hz) lost a fifth of its first swing; BDF2's damping is about (h·ω)⁴/4 a step
+// (docs/integrators.md).
+// - The Newton check. The linear step is Newton's first iterate on the implicit formula; its
+//   residual at the new state costs nothing, and where the correction it asks for is over
+//   CVODE's convergence bound the iteration goes on (one right-hand side a correction). So the
+//   result is the implicit formula's whatever the Jacobian's age or the servo ramps' ∂f/∂t:
+//   without it, under fast commanded motion the wrist's acceleration was off by 1 m/s².
+// - What the linear model missed. The first iterate's linear model of f over the step is
+//   f_n + J·Δ plus what that model missed over the step before, per second (the residual of a
+//   stale Jacobian and of the servo ramps changes slowly from one step to the next): with it the
+//   first iterate passes the check at nearly every step, also under fast motion.
+// - The step is checked against `accuracy` with the method's local error, filtered through
+//   (I − b·h·J)⁻¹ (ErrorNorm), in the solver's weighted RMS norm; a failed check forms a fresh
+//   Jacobian if the one in use has passed a step as long (or its iteration stalled), otherwise
+//   it shortens the step.
+// J is a finite-difference Jacobian over every unknown (whatever force elements add to the
+// state), formed at the start, after a restart, after a failed check and at most a second of
+// 1 ms steps apart, as cvode_bdf's backstop.
 class LinearlyImplicitStepper final : public TimeStepper {
  public:
   LinearlyImplicitStepper(const SimTK::MultibodySystem& system, const SimTK::State& initial,
@@ -324,7 +331,9 @@ class LinearlyImplicitStepper final : public TimeStepper {
         jacobian_(n_, n_),
         newton_(n_, n_),
         lu_(n_),
-        delta_(n_) {
+        delta_(n_),
+        missed_(n_),
+        residuals_(n_) {
     f_previous_.setZero(n_);
     delta_previous_.setZero(n_);
     vector_.GatherY(y_.data());
@@ -361,8 +370,10 @@ class LinearlyImplicitStepper final : public TimeStepper {
       }
       // Variable-step BDF2 written for the increment Δ = y_{n+1} − y_n,
       //   Δ − a·Δ_{n−1} = b·h·f(t_{n+1}, y_{n+1}),   ω = h/h_{n−1}, a = ω²/(1+2ω), b = (1+ω)/(1+2ω),
-      // with f(y_{n+1}) linearized about y_n: (I − b·h·J)·Δ = b·h·f_n + a·Δ_{n−1}. Without a
-      // previous step (start, restart; and always for rosenbrock_euler) a = 0, b = 1: Euler.
+      // with f(y_{n+1}) linearized about y_n: (I − b·h·J)·Δ = b·h·(f_n + h·m) + a·Δ_{n−1}, m what
+      // the linear model missed a second over the step before (none after a start, a restart, a
+      // failed check or a new Jacobian). Without a previous step (start, restart; and always for
+      // rosenbrock_euler) a = 0, b = 1: Euler.
       const bool bdf2 = second_order_ && have_history_;
       const double omega = bdf2 ? h / h_previous_ : 0.0;
       const double a = bdf2 ? omega * omega / (1 + 2 * omega) : 0.0;
@@ -373,14 +384,51 @@ class LinearlyImplicitStepper final : public TimeStepper {
       const double t_new = h == t - time_ ? t : time_ + h;
       column_ = (b * h) * f_;
       if (bdf2) column_ += a * delta_previous_;
+      if (have_missed_) column_ += (b * h * h) * missed_;
       delta_.noalias() = lu_.solve(column_);
       y_new_ = y_ + delta_;
+      residuals_.setZero();
       ++rhs_;
-      const bool ok = vector_.Project(t_new, y_new_.data()) && vector_.Rhs(t_new, y_new_.data(), f_new_.data());
-      const double error = ok ? ErrorNorm(bdf2, h, omega) : std::numeric_limits<double>::infinity();
+      bool ok = vector_.Project(t_new, y_new_.data()) && vector_.Rhs(t_new, y_new_.data(), f_new_.data());
+      // The linearly implicit step is Newton's first iterate on the implicit formula
+      //   G(y) = (y − y_n) − a·Δ_{n−1} − b·h·f(t_{n+1}, y) = 0
+      // from y_n, with the Jacobian in use. Its residual at the new state costs no evaluation (f
+      // there is the one just taken), and the correction it asks for, (I − b·h·J)⁻¹·G, says how
+      // far the iterate is from the formula's solution: what a stale Jacobian or the servo ramps'
+      // ∂f/∂t leave out shows there. Where the correction is within CVODE's bound on its own
+      // iteration (kNewtonCoefficient), the iterate stands, and a step costs one evaluation;
+      // otherwise Newton's iteration goes on, one evaluation a correction, each judged on the
+      // residual at the state it produced.
+      bool converged = false;
+      double last_correction = 0;
+      const double newton_tolerance = kNewtonCoefficient / std::abs(ErrorConstant(bdf2, omega));
+      for (int k = 0; ok; ++k) {
+        column_ = (y_new_ - y_) - (b * h) * f_new_;
+        if (bdf2) column_ -= a * delta_previous_;
+        residuals_ += column_;
+        delta_.noalias() = lu_.solve(column_);
+        const double correction = WeightedNorm(delta_);
+        if (correction <= newton_tolerance) {
+          converged = true;
+          break;
+        }
+        // Diverging, or not there within CVODE's three corrections: the Jacobian is suspect (below).
+        if (k == kMaxCorrections || (k > 0 && correction > kDivergence * last_correction)) break;
+        last_correction = correction;
+        y_new_ -= delta_;
+        ++rhs_;
+        ++corrections_;
+        ok = vector_.Project(t_new, y_new_.data()) && vector_.Rhs(t_new, y_new_.data(), f_new_.data());
+      }
+      const double error = ok && converged ? ErrorNorm(bdf2, h, omega) : std::numeric_limits<double>::infinity();
       const double exponent = bdf2 ? 1.0 / 3.0 : 0.5;
       if (ok && error <= 1.0) {
         // Accepted: the state the plant hands out is y_{n+1}, realized to Stage::Acceleration.
+        // What the linear model f_n + J·Δ missed of f_{n+1} over this step, per second of it:
+        // b·h·(f_{n+1} − f_n − J·Δ) = b·h·ρ − ΣG over the iterates, with ρ what it was told.
+        if (!have_missed_) missed_.setZero();
+        missed_ -= residuals_ / (b * h * h);
+        have_missed_ = true;
         delta_previous_ = y_new_ - y_;
         h_previous_ = h;
         have_history_ = true;
@@ -400,10 +448,13 @@ class LinearlyImplicitStepper final : public TimeStepper {
       // restart. Kept, the history of a failed step once carried a run of Fig. 6 under
       // ceres_inertial into steps that unloaded the soles (docs/integrators.md).
       have_history_ = false;
+      have_missed_ = false;
       // The Jacobian is suspect only if it has passed a step this long since it was formed: then
       // the system has moved away from it. A longer step than any it has passed (the step growing
       // back toward a tick longer than the stiff modes allow) is the step's fault, not its.
-      if (jacobian_age_ > 0 && h <= longest_passed_ * (1 + kSameStep)) {
+      // An iteration that did not converge says so of the Jacobian whatever the step.
+      const bool stalled = ok && !converged;
+      if (jacobian_age_ > 0 && (stalled || h <= longest_passed_ * (1 + kSameStep))) {
         have_jacobian_ = false;
         h_ = h;
       } else {
@@ -420,6 +471,7 @@ class LinearlyImplicitStepper final : public TimeStepper {
     have_f_ = false;
     have_jacobian_ = false;
     have_history_ = false;
+    have_missed_ = false;
     h_ = 0;
     ++restarts_;
   }
@@ -434,6 +486,13 @@ class LinearlyImplicitStepper final : public TimeStepper {
   static constexpr double kSafety = 0.9;
   static constexpr double kMinimumStep = 1e-12;
   static constexpr double kSameStep = 1e-9;  // relative
+  // Newton's iteration as CVODE runs it (its defaults): the iterate stands when what is left of
+  // its correction, times the method's error constant (what turns the step's correction into its
+  // local error: 2/9 for BDF2 at equal steps, 1/2 for Euler), is under a tenth of the tolerated
+  // local error; at most three corrections a try; an iteration whose correction doubles diverges.
+  static constexpr double kNewtonCoefficient = 0.1;
+  static constexpr int kMaxCorrections = 3;
+  static constexpr double kDivergence = 2.0;
 
   [[noreturn]] void Fail(const std::string& why) {
     vector_.SetState(time_, y_.data());
@@ -456,6 +515,7 @@ class LinearlyImplicitStepper final : public TimeStepper {
     }
     vector_.SetState(time_, y_.data());
     ++jacobians_;
+    have_missed_ = false;
     jacobian_age_ = 0;
     longest_passed_ = 0;
     have_jacobian_ = true;
@@ -480,16 +540,27 @@ class LinearlyImplicitStepper final : public TimeStepper {
   double ErrorNorm(bool bdf2, double h, double omega) {
     if (bdf2) {
       const double hp = h_previous_;
-      const double c = 1.0 / 6 - 1.0 / (6 * omega * (1 + 2 * omega)) - (1 + omega) / (2 * (1 + 2 * omega));
+      const double c = ErrorConstant(true, omega);
       column_ = (2 * c * h * h * h / (h + hp)) * ((f_new_ - f_) / h - (f_ - f_previous_) / hp);
     } else {
       column_ = (0.5 * h) * (f_new_ - f_);
     }
     delta_.noalias() = lu_.solve(column_);
+    return WeightedNorm(delta_);
+  }
+
+  // The local error of one step over h^(p+1)·y^(p+1): variable-step BDF2's C(ω) (C(1) = −2/9), Euler's 1/2.
+  static double ErrorConstant(bool bdf2, double omega) {
+    if (!bdf2) return 0.5;
+    return 1.0 / 6 - 1.0 / (6 * omega * (1 + 2 * omega)) - (1 + omega) / (2 * (1 + 2 * omega));
+  }
+
+  // CVODE's weighted RMS norm, with the weights of the step from y_n to y_{n+1}.
+  double WeightedNorm(const Eigen::VectorXd& v) const {
     double sum = 0;
     for (int i = 0; i < n_; ++i) {
       const double weight = rtol_ * std::max(std::abs(y_[i]), std::abs(y_new_[i])) + atol_[i];
-      const double e = delta_[i] / weight;
+      const double e = v[i] / weight;
       sum += e * e;
     }
     return std::sqrt(sum / n_);
@@ -508,13 +579,15 @@ class LinearlyImplicitStepper final : public TimeStepper {
   Eigen::MatrixXd jacobian_, newton_;
   Eigen::PartialPivLU<Eigen::MatrixXd> lu_;
   Eigen::VectorXd delta_;
+  Eigen::VectorXd missed_, residuals_;
+  bool have_missed_ = false;
   double time_ = 0;
   double h_ = 0;  // the next step; 0: up to the target
   double h_factored_ = 0;
   bool have_f_ = false, have_jacobian_ = false;
   long jacobian_age_ = 0;
   double longest_passed_ = 0;  // the longest step accepted with the Jacobian in use
-  long steps_ = 0, rhs_ = 0, jacobians_ = 0;
+  long steps_ = 0, rhs_ = 0, jacobians_ = 0, corrections_ = 0;
 };
 
 }  // namespace

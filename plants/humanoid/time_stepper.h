@@ -13,7 +13,7 @@
 namespace counterpoise {
 
 struct TimeStepperOptions {
-  std::string integrator = "cvode_bdf";
+  std::string integrator = "linearly_implicit_bdf2";
   double accuracy = 1e-4;  ///< relative tolerance (and absolute, in the state's unit weights)
   double max_step = 0.0;   ///< 0: no limit [s]
   int max_steps = 0;       ///< internal steps allowed to reach one target time; 0: the integrator's default
