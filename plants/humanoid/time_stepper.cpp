@@ -417,7 +417,6 @@ class LinearlyImplicitStepper final : public TimeStepper {
         last_correction = correction;
         y_new_ -= delta_;
         ++rhs_;
-        ++corrections_;
         ok = vector_.Project(t_new, y_new_.data()) && vector_.Rhs(t_new, y_new_.data(), f_new_.data());
       }
       const double error = ok && converged ? ErrorNorm(bdf2, h, omega) : std::numeric_limits<double>::infinity();
@@ -587,7 +586,7 @@ class LinearlyImplicitStepper final : public TimeStepper {
   bool have_f_ = false, have_jacobian_ = false;
   long jacobian_age_ = 0;
   double longest_passed_ = 0;  // the longest step accepted with the Jacobian in use
-  long steps_ = 0, rhs_ = 0, jacobians_ = 0, corrections_ = 0;
+  long steps_ = 0, rhs_ = 0, jacobians_ = 0;
 };
 
 }  // namespace
