@@ -30,11 +30,13 @@ using Regressor = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxBarycentric
 /// The inverse of a symmetric positive definite matrix from its Cholesky factor (A = L·Lᵀ):
 /// A⁻¹ = L⁻ᵀ·L⁻¹, by forward substitution column by column and dot products of columns. At these
 /// sizes the blocked triangular solve's packing costs more than its arithmetic, and the
-/// column-wise updates keep the arithmetic in contiguous, vectorisable runs.
-inline void InverseFromCholesky(const Eigen::LLT<MatP>& llt, MatP* inverse, MatP* scratch) {
-  const MatP& L = llt.matrixLLT();  // L in the lower triangle
+/// column-wise updates keep the arithmetic in contiguous, vectorisable runs. For the p × p
+/// information and the 6 × 6 predictive covariance alike.
+template <class Matrix>
+inline void InverseFromCholesky(const Eigen::LLT<Matrix>& llt, Matrix* inverse, Matrix* scratch) {
+  const Matrix& L = llt.matrixLLT();  // L in the lower triangle
   const Eigen::Index n = L.rows();
-  MatP& W = *scratch;  // L⁻¹, lower triangular
+  Matrix& W = *scratch;  // L⁻¹, lower triangular
   W.setIdentity(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     for (Eigen::Index k = j; k < n; ++k) {
@@ -48,6 +50,16 @@ inline void InverseFromCholesky(const Eigen::LLT<MatP>& llt, MatP* inverse, MatP
     for (Eigen::Index i = j; i < n; ++i) {
       (*inverse)(i, j) = (*inverse)(j, i) = W.col(i).tail(n - i).dot(W.col(j).tail(n - i));
     }
+  }
+}
+
+/// L⁻¹·B in place for a lower-triangular 6 × 6 L (a Cholesky factor) and a 6 × n B, row by row:
+/// a triangular solve with a matrix right-hand side takes Eigen's blocked path, whose packing
+/// costs more than these 18·n multiplications.
+inline void SolveLower6(const Eigen::Matrix<double, 6, 6>& L, Regressor* B) {
+  for (int i = 0; i < 6; ++i) {
+    for (int k = 0; k < i; ++k) B->row(i) -= L(i, k) * B->row(k);
+    B->row(i) /= L(i, i);
   }
 }
 

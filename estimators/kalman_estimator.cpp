@@ -136,9 +136,10 @@ class KalmanEstimator final : public LinearEstimatorBase {
     // Coefficient-wise products throughout: at these sizes the blocked kernels' packing costs
     // more than the arithmetic. Φ·P, S and its factor are the prediction's.
     const Regressor& PhiP = pred.phi_p;  // 6 × p
-    // S⁻¹ of fixed size, then a product: a triangular solve with p right-hand sides of dynamic
-    // number takes the blocked path, which costs more than this at p ≤ 22.
-    const Matrix6 s_inverse = pred.llt.solve(Matrix6::Identity());
+    // S⁻¹ from its factor, then a product: a triangular solve with a matrix right-hand side takes
+    // Eigen's blocked path even at 6 × 6, whose packing costs more than this arithmetic.
+    Matrix6 s_inverse, scratch;
+    InverseFromCholesky(pred.llt, &s_inverse, &scratch);
     const Regressor gain_t = s_inverse.lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
     st.theta.noalias() += gain_t.transpose().lazyProduct(pred.e);
     // (I − KΦ)·P·(I − KΦ)ᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ)·Kᵀ: the same products in the
