@@ -24,6 +24,13 @@
 //   alarm: the samples since the change's onset are not lost. The bias is a property of the sensor,
 //   not of the load: its information is carried over (the old load's parameters marginalised out).
 // - Optionally, forgetting with a time constant in seconds (memory), never a count of samples.
+// - Between full solves, one sample's step. Once every direction is seen (the prior out of the
+//   solution), a sample adds Φᵀ·R⁻¹·Φ to the information, so the covariance and θ follow from the
+//   sample's rank-6 update (Woodbury: an information filter's step on Φ·P, S and its factor, which
+//   the detector has already formed): exact for the weights of the last full solve. The full solve
+//   is done again when those weights are off from today's by more than a factor kWeightRatio
+//   (Step, docs/estimators.md: what that costs), and on a change of load, with forgetting, and
+//   while some direction is still under the prior.
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
@@ -37,6 +44,11 @@ namespace {
 
 using Vector6 = Eigen::Matrix<double, 6, 1>;
 using Matrix6 = Eigen::Matrix<double, 6, 6>;
+
+// The most the weights of a sample's step may be off from a full solve's, as a ratio: the
+// weighted fit's variance is then at most (1 + r)²/4r of the rightly weighted one's (the
+// Kantorovich bound, docs/estimators.md), 0.23 % at r = 1.1, and its covariance within r of it.
+constexpr double kWeightRatio = 1.1;
 
 struct RecursiveLsConfig : LinearEstimatorKeys {
   std::string bias_drift = "none";
@@ -88,6 +100,11 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     double seen = 0.0;  // directions the data determines
     double t0 = NAN, last_t = NAN;
     double load_since = NAN;  // when the current load began
+    BarycentricModel::Prediction prediction;  // scratch: the sample's
+    // The last full solve: whether a sample's step may follow it (every direction seen, no
+    // forgetting), the noise variances it weighed the samples at, and the kept bias's age then.
+    bool steppable = false;
+    double solved_force_var = 0.0, solved_torque_var = 0.0, solved_kept_age = 0.0;
   };
 
   std::unique_ptr<ComponentState> AllocateState(const RunContext& run) const override {
@@ -112,7 +129,6 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     Vector6 y;
     if (!Compensate(s, st, &y)) return st.estimate;
     if (std::isnan(st.t0)) st.t0 = st.load_since = s.t;
-    st.kept.Information(s.t, walk_var_, params_, &st.kept_info, &st.kept_rhs);
     Regressor phi;
     model_.Fill(s, s.t - st.t0, &phi);
 
@@ -124,7 +140,9 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     }
     st.last_t = s.t;
 
-    st.z = model_.StandardisedInnovation(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, DetectorCom(st));
+    BarycentricModel::Prediction& pred = st.prediction;
+    model_.Predict(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, &pred);
+    st.z = model_.StandardisedInnovation(pred, phi, DetectorCom(st));
 
     // Each side's sums hold the samples since it last left zero: this one too while the side is
     // above zero or alarms, and none once it is back at zero.
@@ -139,7 +157,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     if (st.detector.up <= 0) st.up.Clear(params_);
     if (st.detector.down <= 0) st.down.Clear(params_);
 
-    Solve(st);
+    if (alarm || config_.memory > 0 || !Step(st, phi, s.t)) Solve(st, s.t);
     UpdateNoise(st);
     FillEstimate(st.theta, st.covariance, st);
     return st.estimate;
@@ -148,7 +166,12 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
  private:
   // θ and its covariance, with the broad prior (centred at 0) only on the directions where the
   // data's whitened information is below the prior's.
-  void Solve(State& st) const {
+  void Solve(State& st, double now) const {
+    st.kept.Information(now, walk_var_, params_, &st.kept_info, &st.kept_rhs);
+    st.solved_force_var = st.force_var;
+    st.solved_torque_var = st.torque_var;
+    st.solved_kept_age = now - st.kept.t;
+    st.steppable = false;
     VecP rhs(params_);
     st.load.Information(st.force_var, st.torque_var, st.kept_info, st.kept_rhs, &st.system, &rhs);
     st.system = prior_std_.asDiagonal() * st.system * prior_std_.asDiagonal();
@@ -171,6 +194,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
         st.seen = params_;
         st.covariance = prior_std_.asDiagonal() * st.shifted * prior_std_.asDiagonal();
         st.theta.noalias() = st.covariance.lazyProduct(rhs);
+        st.steppable = config_.memory == 0;
         return;
       }
     }
@@ -187,6 +211,42 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     st.covariance.noalias() = V * inv.asDiagonal() * V.transpose();
     st.covariance = prior_std_.asDiagonal() * st.covariance * prior_std_.asDiagonal();
     st.theta.noalias() = st.covariance * rhs;
+  }
+
+  // One sample's step after a full solve where every direction was seen: the information grows by
+  // Φᵀ·R⁻¹·Φ at the solve's noise variances R, and with it the prior stays out, so
+  //   P⁺ = P − P·Φᵀ·S⁻¹·Φ·P = P − Wᵀ·W,   θ⁺ = θ + Wᵀ·L⁻¹·e,   W = L⁻¹·Φ·P,   S = Φ·P·Φᵀ + R = L·Lᵀ,
+  // the full solve's result at those weights (Woodbury), from the prediction's Φ·P and Φ·P·Φᵀ.
+  // The full solve weighs every sample at today's noise variances and the kept bias at its age
+  // today (its covariance grows by the walk); the step keeps the weights of its last solve. Each
+  // weight's ratio to today's: ρ_f, ρ_n for the force and torque rows, and between 1 and ρ_b for
+  // the kept bias, where ρ_b = age now / age then bounds its covariance's growth (the walk adds
+  // q·Δt, at most Δt / age then of the aged covariance, which holds q·age then). While all of them,
+  // and 1, lie within a factor kWeightRatio, the step stands; otherwise (false) a full solve.
+  bool Step(State& st, const Regressor& phi, double now) const {
+    if (!st.steppable) return false;
+    const double rho_f = st.force_var / st.solved_force_var, rho_n = st.torque_var / st.solved_torque_var;
+    double rho_b = 1.0;
+    if (st.kept.any) {
+      const double age = now - st.kept.t;
+      if (age > st.solved_kept_age) rho_b = st.solved_kept_age > 0 ? age / st.solved_kept_age : INFINITY;
+    }
+    const double lo = std::min({1.0, rho_f, rho_n}), hi = std::max({1.0, rho_f, rho_n, rho_b});
+    if (!(hi <= kWeightRatio * lo)) return false;
+    const BarycentricModel::Prediction& pred = st.prediction;
+    Matrix6 S = pred.S;
+    S.diagonal().head<3>().array() += st.solved_force_var - st.force_var;
+    S.diagonal().tail<3>().array() += st.solved_torque_var - st.torque_var;
+    const Eigen::LLT<Matrix6> llt(S);
+    if (llt.info() != Eigen::Success) return false;
+    const Matrix6& L = llt.matrixLLT();
+    Regressor W = pred.phi_p;
+    SolveLower6(L, &W);
+    Vector6 v = pred.e;
+    llt.matrixL().solveInPlace(v);
+    st.theta.noalias() += W.transpose().lazyProduct(v);
+    st.covariance.noalias() -= W.transpose().lazyProduct(W);
+    return true;
   }
 
   // The noise variance of each group: residuals of this load and of earlier ones, plus one
@@ -206,6 +266,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
   // parameters marginalised out, their information about the bias.
   void Restart(State& st, const Sums& candidate, double onset) const {
     ++st.restarts;
+    st.kept.Information(st.last_t, walk_var_, params_, &st.kept_info, &st.kept_rhs);
     st.load.Subtract(candidate);
     MatP info;
     VecP rhs;
