@@ -142,16 +142,18 @@ class KalmanEstimator final : public LinearEstimatorBase {
     InverseFromCholesky(pred.llt, &s_inverse, &scratch);
     const Regressor gain_t = s_inverse.lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
     st.theta.noalias() += gain_t.transpose().lazyProduct(pred.e);
-    // (I − KΦ)·P·(I − KΦ)ᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ)·Kᵀ: the same products in the
-    // Joseph form's order, at 18·p² multiplications where forming I − KΦ first costs 2·p³.
+    // (I − KΦ)·P·(I − KΦ)ᵀ + K·R·Kᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ − K·R)·Kᵀ: the Joseph
+    // form's products in its order, the last two sharing their factor Kᵀ, at 12·p²
+    // multiplications where forming I − KΦ first costs 2·p³. X·Φᵀ − K·R, zero in exact
+    // arithmetic, is formed from the X actually computed: that is what makes the error in P⁺ of
+    // second order in the gain's (docs/estimators.md: measured against long double).
     MatP next = st.covariance;
     next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
-    const Regressor x_phi_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
-    next.noalias() -= x_phi_t.transpose().lazyProduct(gain_t);
     Eigen::Matrix<double, 6, 1> r;
     r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
-    const Regressor r_gain = r.asDiagonal() * gain_t;
-    next.noalias() += gain_t.transpose().lazyProduct(r_gain);
+    Regressor d_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
+    d_t -= r.asDiagonal() * gain_t;                     // (X·Φᵀ − K·R)ᵀ
+    next.noalias() -= d_t.transpose().lazyProduct(gain_t);
     st.covariance = 0.5 * (next + next.transpose());
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
