@@ -145,16 +145,16 @@ class KalmanEstimator final : public LinearEstimatorBase {
     // (I − KΦ)·P·(I − KΦ)ᵀ + K·R·Kᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ − K·R)·Kᵀ: the Joseph
     // form's products in its order, the last two sharing their factor Kᵀ, at 12·p²
     // multiplications where forming I − KΦ first costs 2·p³. X·Φᵀ − K·R, zero in exact
-    // arithmetic, is formed from the X actually computed: that is what makes the error in P⁺ of
-    // second order in the gain's (docs/estimators.md: measured against long double).
-    MatP next = st.covariance;
+    // arithmetic, is formed from the X actually computed, so that it corrects that X's rounding
+    // (docs/estimators.md); the equal (Φ·P)ᵀ − K·S would not.
+    MatP& next = st.covariance;
     next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
     Eigen::Matrix<double, 6, 1> r;
     r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
     Regressor d_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
     d_t -= r.asDiagonal() * gain_t;                     // (X·Φᵀ − K·R)ᵀ
     next.noalias() -= d_t.transpose().lazyProduct(gain_t);
-    st.covariance = 0.5 * (next + next.transpose());
+    next.triangularView<Eigen::StrictlyUpper>() = next.transpose();  // symmetric to the last bit
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
     // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself. With

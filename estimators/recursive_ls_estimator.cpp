@@ -30,7 +30,8 @@
 //   the detector has already formed): exact for the weights of the last full solve. The full solve
 //   is done again when those weights are off from today's by more than a factor kWeightRatio
 //   (Step, docs/estimators.md: what that costs), and on a change of load, with forgetting, and
-//   while some direction is still under the prior.
+//   while some direction is still under the prior; always where θ has no more than 6 entries
+//   (mass and first moment), since the step then costs as much as the solve.
 #include <Eigen/Eigenvalues>
 #include <cmath>
 #include <string>
@@ -194,7 +195,9 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
         st.seen = params_;
         st.covariance = prior_std_.asDiagonal() * st.shifted * prior_std_.asDiagonal();
         st.theta.noalias() = st.covariance.lazyProduct(rhs);
-        st.steppable = config_.memory == 0;
+        // A step factors the 6 × 6 S where a solve factors the p × p information: worth it only
+        // where p exceeds the sample's 6 rows.
+        st.steppable = config_.memory == 0 && params_ > 6;
         return;
       }
     }
