@@ -200,6 +200,36 @@ struct BarycentricModel {
     out->llt.compute(out->S);
   }
 
+  /// A Kalman filter's update of θ and its covariance P by the sample of `pred` (noise variances
+  /// r on its rows), in Joseph form: the prior is broad (100 kg) and the data tells the mass to
+  /// grams, a range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic,
+  /// loses accuracy to cancellation. Leaves S⁻¹ in `s_inverse`. Coefficient-wise products
+  /// throughout: at these sizes the blocked kernels' packing costs more than the arithmetic.
+  static void JosephUpdate(const Regressor& phi, const Prediction& pred, const Eigen::Matrix<double, 6, 1>& r,
+                           VecP* theta, MatP* covariance, Eigen::Matrix<double, 6, 6>* s_inverse) {
+    const Regressor& PhiP = pred.phi_p;  // 6 × p
+    // S⁻¹ from its factor, then a product: a triangular solve with a matrix right-hand side takes
+    // Eigen's blocked path even at 6 × 6, whose packing costs more than this arithmetic.
+    Eigen::Matrix<double, 6, 6> scratch;
+    InverseFromCholesky(pred.llt, s_inverse, &scratch);
+    const Regressor gain_t = s_inverse->lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
+    theta->noalias() += gain_t.transpose().lazyProduct(pred.e);
+    // (I − KΦ)·P·(I − KΦ)ᵀ + K·R·Kᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ − K·R)·Kᵀ: the Joseph
+    // form's products in its order, the last two sharing their factor Kᵀ, at 12·p²
+    // multiplications where forming I − KΦ first costs 2·p³. X·Φᵀ − K·R, zero in exact
+    // arithmetic, is formed from the X actually computed, so that it corrects that X's rounding
+    // (docs/estimators.md); the equal (Φ·P)ᵀ − K·S would not.
+    MatP next = *covariance;
+    next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
+    Regressor d_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
+    d_t -= r.asDiagonal() * gain_t;                     // (X·Φᵀ − K·R)ᵀ
+    next.noalias() -= d_t.transpose().lazyProduct(gain_t);
+    // The mean of both triangles, not a copy of one: what makes them differ is rounding, which
+    // the mean's symmetric part leaves out and a copy keeps (a copy of the lower one loses two to
+    // three orders of magnitude: BarycentricModel.JosephUpdateKeepsLongDoubleAccuracy).
+    *covariance = 0.5 * (next + next.transpose());
+  }
+
   /// The innovation along the direction a change of mass (the CoM kept) moves the wrench,
   /// standardised by its predictive covariance: N(0, 1) while the load is the fit's.
   double StandardisedInnovation(const Prediction& p, const Regressor& phi, const Eigen::Vector3d& com) const {

@@ -130,31 +130,10 @@ class KalmanEstimator final : public LinearEstimatorBase {
     }
     st.load.Add(st.sample);
 
-    // Update, in Joseph form: the prior is broad (100 kg) and the data tells the mass to grams, a
-    // range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic, loses
-    // accuracy to cancellation.
-    // Coefficient-wise products throughout: at these sizes the blocked kernels' packing costs
-    // more than the arithmetic. Φ·P, S and its factor are the prediction's.
-    const Regressor& PhiP = pred.phi_p;  // 6 × p
-    // S⁻¹ from its factor, then a product: a triangular solve with a matrix right-hand side takes
-    // Eigen's blocked path even at 6 × 6, whose packing costs more than this arithmetic.
-    Matrix6 s_inverse, scratch;
-    InverseFromCholesky(pred.llt, &s_inverse, &scratch);
-    const Regressor gain_t = s_inverse.lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
-    st.theta.noalias() += gain_t.transpose().lazyProduct(pred.e);
-    // (I − KΦ)·P·(I − KΦ)ᵀ + K·R·Kᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ − K·R)·Kᵀ: the Joseph
-    // form's products in its order, the last two sharing their factor Kᵀ, at 12·p²
-    // multiplications where forming I − KΦ first costs 2·p³. X·Φᵀ − K·R, zero in exact
-    // arithmetic, is formed from the X actually computed, so that it corrects that X's rounding
-    // (docs/estimators.md); the equal (Φ·P)ᵀ − K·S would not.
-    MatP& next = st.covariance;
-    next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
     Eigen::Matrix<double, 6, 1> r;
     r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
-    Regressor d_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
-    d_t -= r.asDiagonal() * gain_t;                     // (X·Φᵀ − K·R)ᵀ
-    next.noalias() -= d_t.transpose().lazyProduct(gain_t);
-    next.triangularView<Eigen::StrictlyUpper>() = next.transpose();  // symmetric to the last bit
+    Matrix6 s_inverse;
+    BarycentricModel::JosephUpdate(phi, pred, r, &st.theta, &st.covariance, &s_inverse);
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
     // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself. With
