@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "allocation_counter.h"
+#include "core/framework/registry.h"
 #include "core/model/kinematics.h"
+#include "core/model/payload_math.h"
 #include "core/model/model_description.h"
 #include "core/experiment/runner.h"
 #include "core/model/zmp.h"
@@ -230,6 +232,53 @@ TEST(Allocation, RecursiveLsTickAllocatesNothing) {
 TEST(Allocation, KalmanTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
   CheckTick("mecom", {"estimator.type=kalman"});
+}
+
+// The same with the bias, and with the inertia too, on a shaking wrist: there `recursive_ls` steps
+// each sample into its solution between full solves (every direction seen after 1000 samples),
+// which the Fig. 6 tick above, one pose of a hand whose bias is not yet told from the mass, does
+// not reach. 2 kg, σ_f = 0.1 N, σ_n = 0.005 N·m, 1 kHz.
+TEST(Allocation, LinearEstimatorsWithBiasUpdateWithoutAllocating) {
+  SKIP_WITHOUT_COUNTER();
+  std::vector<WristSample> samples;
+  unsigned long long state = 5;
+  const auto noise = [&state] {  // uniform of unit variance, from a 64-bit LCG: no allocation anywhere
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (static_cast<double>(state >> 11) / 9007199254740992.0 - 0.5) * std::sqrt(12.0);
+  };
+  RigidBodyInertia body;
+  body.mass = 2.0;
+  body.com = Eigen::Vector3d(0.02, -0.02, -0.2);
+  for (int k = 0; k < 1500; ++k) {
+    const double t = 0.001 * k;
+    WristSample s;
+    s.t = t;
+    s.gravity = Eigen::AngleAxisd(0.2 * std::sin(2 * M_PI * 1.5 * t), Eigen::Vector3d::UnitX()) *
+                Eigen::Vector3d(0, 0, -9.81);
+    s.accel = Eigen::Vector3d(3 * std::sin(2 * M_PI * 2 * t), 2 * std::cos(2 * M_PI * 1.5 * t), std::sin(2 * M_PI * t));
+    s.omega = Eigen::Vector3d(1.5 * std::cos(2 * M_PI * 1.5 * t), 0.5 * std::sin(2 * M_PI * 2 * t), 0.3);
+    s.alpha = Eigen::Vector3d(-14 * std::sin(2 * M_PI * 1.5 * t), 6 * std::cos(2 * M_PI * 2 * t), 0);
+    s.has_motion = true;
+    s.wrench = CalcBodyWrench(body, s);
+    for (int i = 0; i < 3; ++i) {
+      s.wrench.force[i] += 0.1 * noise();
+      s.wrench.torque[i] += 0.005 * noise();
+    }
+    samples.push_back(s);
+  }
+  for (const std::string type : {"recursive_ls", "kalman"}) {
+    for (const std::string yaml : {"{estimate_bias: true, tool: {source: none}}",
+                                   "{estimate_bias: true, estimate_inertia: true, tool: {source: none}}"}) {
+      const auto& entry = GetRegistry<PayloadEstimator>().Get(type);
+      const std::any config = entry.read_config(ConfigSource("<test>"), YAML::Load(yaml), "estimator." + type);
+      const auto estimator = CreateComponent(entry, config, BuildContext{});
+      auto st = estimator->AllocateState(RunContext{});
+      for (std::size_t k = 0; k < 1000; ++k) estimator->Update(EstimatorInput{samples[k], nullptr}, *st);
+      AllocationCounter counter;
+      for (std::size_t k = 1000; k < samples.size(); ++k) estimator->Update(EstimatorInput{samples[k], nullptr}, *st);
+      EXPECT_EQ(counter.count(), 0) << type << " " << yaml << ": " << Sizes(counter);
+    }
+  }
 }
 
 }  // namespace
