@@ -238,13 +238,6 @@ struct BarycentricModel {
     const double dSd = d.dot(Sd);
     return dSd > 0 ? Sd.dot(p.e) / std::sqrt(dSd) : 0.0;
   }
-  double StandardisedInnovation(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y, const VecP& theta,
-                                const MatP& covariance, double force_var, double torque_var,
-                                const Eigen::Vector3d& com) const {
-    Prediction p;
-    Predict(phi, y, theta, covariance, force_var, torque_var, &p);
-    return StandardisedInnovation(p, phi, com);
-  }
 
   /// The estimate from θ and its covariance: the mass (valid once its std is under
   /// `valid_mass_std`), c = h/m with its first-order covariance (an axis is observed when its std
