@@ -30,11 +30,13 @@ using Regressor = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxBarycentric
 /// The inverse of a symmetric positive definite matrix from its Cholesky factor (A = L·Lᵀ):
 /// A⁻¹ = L⁻ᵀ·L⁻¹, by forward substitution column by column and dot products of columns. At these
 /// sizes the blocked triangular solve's packing costs more than its arithmetic, and the
-/// column-wise updates keep the arithmetic in contiguous, vectorisable runs.
-inline void InverseFromCholesky(const Eigen::LLT<MatP>& llt, MatP* inverse, MatP* scratch) {
-  const MatP& L = llt.matrixLLT();  // L in the lower triangle
+/// column-wise updates keep the arithmetic in contiguous, vectorisable runs. For the p × p
+/// information and the 6 × 6 predictive covariance alike.
+template <class Matrix>
+inline void InverseFromCholesky(const Eigen::LLT<Matrix>& llt, Matrix* inverse, Matrix* scratch) {
+  const Matrix& L = llt.matrixLLT();  // L in the lower triangle
   const Eigen::Index n = L.rows();
-  MatP& W = *scratch;  // L⁻¹, lower triangular
+  Matrix& W = *scratch;  // L⁻¹, lower triangular
   W.setIdentity(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     for (Eigen::Index k = j; k < n; ++k) {
@@ -48,6 +50,16 @@ inline void InverseFromCholesky(const Eigen::LLT<MatP>& llt, MatP* inverse, MatP
     for (Eigen::Index i = j; i < n; ++i) {
       (*inverse)(i, j) = (*inverse)(j, i) = W.col(i).tail(n - i).dot(W.col(j).tail(n - i));
     }
+  }
+}
+
+/// L⁻¹·B in place for a lower-triangular 6 × 6 L (a Cholesky factor) and a 6 × n B, row by row:
+/// a triangular solve with a matrix right-hand side takes Eigen's blocked path, whose packing
+/// costs more than these 18·n multiplications.
+inline void SolveLower6(const Eigen::Matrix<double, 6, 6>& L, Regressor* B) {
+  for (int i = 0; i < 6; ++i) {
+    for (int k = 0; k < i; ++k) B->row(i) -= L(i, k) * B->row(k);
+    B->row(i) /= L(i, i);
   }
 }
 
@@ -188,6 +200,36 @@ struct BarycentricModel {
     out->llt.compute(out->S);
   }
 
+  /// A Kalman filter's update of θ and its covariance P by the sample of `pred` (noise variances
+  /// r on its rows), in Joseph form: the prior is broad (100 kg) and the data tells the mass to
+  /// grams, a range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic,
+  /// loses accuracy to cancellation. Leaves S⁻¹ in `s_inverse`. Coefficient-wise products
+  /// throughout: at these sizes the blocked kernels' packing costs more than the arithmetic.
+  static void JosephUpdate(const Regressor& phi, const Prediction& pred, const Eigen::Matrix<double, 6, 1>& r,
+                           VecP* theta, MatP* covariance, Eigen::Matrix<double, 6, 6>* s_inverse) {
+    const Regressor& PhiP = pred.phi_p;  // 6 × p
+    // S⁻¹ from its factor, then a product: a triangular solve with a matrix right-hand side takes
+    // Eigen's blocked path even at 6 × 6, whose packing costs more than this arithmetic.
+    Eigen::Matrix<double, 6, 6> scratch;
+    InverseFromCholesky(pred.llt, s_inverse, &scratch);
+    const Regressor gain_t = s_inverse->lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
+    theta->noalias() += gain_t.transpose().lazyProduct(pred.e);
+    // (I − KΦ)·P·(I − KΦ)ᵀ + K·R·Kᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ − K·R)·Kᵀ: the Joseph
+    // form's products in its order, the last two sharing their factor Kᵀ, at 12·p²
+    // multiplications where forming I − KΦ first costs 2·p³. X·Φᵀ − K·R, zero in exact
+    // arithmetic, is formed from the X actually computed, so that it corrects that X's rounding
+    // (docs/estimators.md); the equal (Φ·P)ᵀ − K·S would not.
+    MatP next = *covariance;
+    next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
+    Regressor d_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
+    d_t -= r.asDiagonal() * gain_t;                     // (X·Φᵀ − K·R)ᵀ
+    next.noalias() -= d_t.transpose().lazyProduct(gain_t);
+    // The mean of both triangles, not a copy of one: what makes them differ is rounding, which
+    // the mean's symmetric part leaves out and a copy keeps (a copy of the lower one loses two to
+    // three orders of magnitude: BarycentricModel.JosephUpdateKeepsLongDoubleAccuracy).
+    *covariance = 0.5 * (next + next.transpose());
+  }
+
   /// The innovation along the direction a change of mass (the CoM kept) moves the wrench,
   /// standardised by its predictive covariance: N(0, 1) while the load is the fit's.
   double StandardisedInnovation(const Prediction& p, const Regressor& phi, const Eigen::Vector3d& com) const {
@@ -195,13 +237,6 @@ struct BarycentricModel {
     const Eigen::Matrix<double, 6, 1> Sd = p.llt.solve(d);
     const double dSd = d.dot(Sd);
     return dSd > 0 ? Sd.dot(p.e) / std::sqrt(dSd) : 0.0;
-  }
-  double StandardisedInnovation(const Regressor& phi, const Eigen::Matrix<double, 6, 1>& y, const VecP& theta,
-                                const MatP& covariance, double force_var, double torque_var,
-                                const Eigen::Vector3d& com) const {
-    Prediction p;
-    Predict(phi, y, theta, covariance, force_var, torque_var, &p);
-    return StandardisedInnovation(p, phi, com);
   }
 
   /// The estimate from θ and its covariance: the mass (valid once its std is under

@@ -130,28 +130,10 @@ class KalmanEstimator final : public LinearEstimatorBase {
     }
     st.load.Add(st.sample);
 
-    // Update, in Joseph form: the prior is broad (100 kg) and the data tells the mass to grams, a
-    // range of variances over which the shorter P − (Φ·P)ᵀ·Kᵀ, equal in exact arithmetic, loses
-    // accuracy to cancellation.
-    // Coefficient-wise products throughout: at these sizes the blocked kernels' packing costs
-    // more than the arithmetic. Φ·P, S and its factor are the prediction's.
-    const Regressor& PhiP = pred.phi_p;  // 6 × p
-    // S⁻¹ of fixed size, then a product: a triangular solve with p right-hand sides of dynamic
-    // number takes the blocked path, which costs more than this at p ≤ 22.
-    const Matrix6 s_inverse = pred.llt.solve(Matrix6::Identity());
-    const Regressor gain_t = s_inverse.lazyProduct(PhiP);  // Kᵀ = S⁻¹ Φ P
-    st.theta.noalias() += gain_t.transpose().lazyProduct(pred.e);
-    // (I − KΦ)·P·(I − KΦ)ᵀ as X = P − K·(Φ·P), then X − (X·Φᵀ)·Kᵀ: the same products in the
-    // Joseph form's order, at 18·p² multiplications where forming I − KΦ first costs 2·p³.
-    MatP next = st.covariance;
-    next.noalias() -= gain_t.transpose().lazyProduct(PhiP);
-    const Regressor x_phi_t = phi.lazyProduct(next.transpose());  // (X·Φᵀ)ᵀ = Φ·Xᵀ, 6 × p
-    next.noalias() -= x_phi_t.transpose().lazyProduct(gain_t);
     Eigen::Matrix<double, 6, 1> r;
     r << Eigen::Vector3d::Constant(st.force_var), Eigen::Vector3d::Constant(st.torque_var);
-    const Regressor r_gain = r.asDiagonal() * gain_t;
-    next.noalias() += gain_t.transpose().lazyProduct(r_gain);
-    st.covariance = 0.5 * (next + next.transpose());
+    Matrix6 s_inverse;
+    BarycentricModel::JosephUpdate(phi, pred, r, &st.theta, &st.covariance, &s_inverse);
 
     // The noise level from the residuals after the update, r = y − Φθ⁺: E[rrᵀ] = R − Φ·P⁺·Φᵀ, so
     // |r|² + tr(Φ·P⁺·Φᵀ) estimates tr(R) of each group, with a spread bounded by R itself. With
