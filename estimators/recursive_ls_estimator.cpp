@@ -158,7 +158,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
     if (st.detector.up <= 0) st.up.Clear(params_);
     if (st.detector.down <= 0) st.down.Clear(params_);
 
-    if (alarm || config_.memory > 0 || !Step(st, phi, s.t)) Solve(st, s.t);
+    if (alarm || config_.memory > 0 || !Step(st, s.t)) Solve(st, s.t);
     UpdateNoise(st);
     FillEstimate(st.theta, st.covariance, st);
     return st.estimate;
@@ -226,7 +226,7 @@ class RecursiveLsEstimator final : public LinearEstimatorBase {
   // the kept bias, where ρ_b = age now / age then bounds its covariance's growth (the walk adds
   // q·Δt, at most Δt / age then of the aged covariance, which holds q·age then). While all of them,
   // and 1, lie within a factor kWeightRatio, the step stands; otherwise (false) a full solve.
-  bool Step(State& st, const Regressor& phi, double now) const {
+  bool Step(State& st, double now) const {
     if (!st.steppable) return false;
     const double rho_f = st.force_var / st.solved_force_var, rho_n = st.torque_var / st.solved_torque_var;
     double rho_b = 1.0;

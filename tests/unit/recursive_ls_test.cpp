@@ -139,7 +139,9 @@ TEST_P(LinearEstimator, StaticPosesWithAnUnknownBias) {
       EXPECT_LE(std::abs(e.mass - kLoad.mass) / kLoad.mass, 0.005) << "mass " << e.mass << " kg";
       EXPECT_EQ(e.com_observed.sum(), 3) << "several poses show every CoM axis";
       EXPECT_LE(ObservedComError(e, kLoad.com), 0.002) << "CoM " << e.com.transpose();
-      if (!splits) EXPECT_EQ(r.restarts(), 0) << "no change of load";
+      if (!splits) {
+        EXPECT_EQ(r.restarts(), 0) << "no change of load";
+      }
     }
   }
 }
