@@ -20,6 +20,7 @@
 #include "core/model/zmp.h"
 #include "core/sensing/host_sensing.h"
 #include "core/sensing/sensor_screen.h"
+#include "tests/support/shaking_wrist.h"
 
 namespace counterpoise {
 namespace {
@@ -251,14 +252,7 @@ TEST(Allocation, LinearEstimatorsWithBiasUpdateWithoutAllocating) {
   body.com = Eigen::Vector3d(0.02, -0.02, -0.2);
   for (int k = 0; k < 1500; ++k) {
     const double t = 0.001 * k;
-    WristSample s;
-    s.t = t;
-    s.gravity = Eigen::AngleAxisd(0.2 * std::sin(2 * M_PI * 1.5 * t), Eigen::Vector3d::UnitX()) *
-                Eigen::Vector3d(0, 0, -9.81);
-    s.accel = Eigen::Vector3d(3 * std::sin(2 * M_PI * 2 * t), 2 * std::cos(2 * M_PI * 1.5 * t), std::sin(2 * M_PI * t));
-    s.omega = Eigen::Vector3d(1.5 * std::cos(2 * M_PI * 1.5 * t), 0.5 * std::sin(2 * M_PI * 2 * t), 0.3);
-    s.alpha = Eigen::Vector3d(-14 * std::sin(2 * M_PI * 1.5 * t), 6 * std::cos(2 * M_PI * 2 * t), 0);
-    s.has_motion = true;
+    WristSample s = testing::ShakingWristMotion(t);
     s.wrench = CalcBodyWrench(body, s);
     for (int i = 0; i < 3; ++i) {
       s.wrench.force[i] += 0.1 * noise();

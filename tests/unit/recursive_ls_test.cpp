@@ -11,6 +11,7 @@
 #include "core/framework/registry.h"
 #include "core/model/payload_math.h"
 #include "estimators/barycentric_model.h"
+#include "tests/support/shaking_wrist.h"
 
 namespace counterpoise {
 namespace {
@@ -232,14 +233,7 @@ TEST(BarycentricModel, JosephUpdateKeepsLongDoubleAccuracy) {
   double joseph_error = 0.0, short_error = 0.0;
   for (int k = 0; k < 1000; ++k) {
     const double t = 0.001 * k;
-    WristSample s;
-    s.t = t;
-    s.gravity = Eigen::AngleAxisd(0.2 * std::sin(2 * M_PI * 1.5 * t), Eigen::Vector3d::UnitX()) *
-                Eigen::Vector3d(0, 0, -9.81);
-    s.accel = Eigen::Vector3d(3 * std::sin(2 * M_PI * 2 * t), 2 * std::cos(2 * M_PI * 1.5 * t), std::sin(2 * M_PI * t));
-    s.omega = Eigen::Vector3d(1.5 * std::cos(2 * M_PI * 1.5 * t), 0.5 * std::sin(2 * M_PI * 2 * t), 0.3);
-    s.alpha = Eigen::Vector3d(-14 * std::sin(2 * M_PI * 1.5 * t), 6 * std::cos(2 * M_PI * 2 * t), 0);
-    s.has_motion = true;
+    WristSample s = testing::ShakingWristMotion(t);
     Regressor phi;
     model.Fill(s, 0.0, &phi);
     const Eigen::Matrix<double, 6, 1> y = Eigen::Matrix<double, 6, 1>::Zero();
