@@ -69,6 +69,7 @@ class KalmanEstimator final : public LinearEstimatorBase {
     BarycentricModel::Prediction prediction;  // scratch: the sample's
     Sums sample;    // scratch: the last sample's
     KeptBias kept;  // the bias as the filter had it at the last change of load
+    KeptBias up_onset, down_onset;  // the same where each side of the detector last left zero
     MatP kept_info, info;  // scratch
     VecP kept_rhs, rhs;
     Eigen::LLT<MatP> llt;
@@ -112,6 +113,11 @@ class KalmanEstimator final : public LinearEstimatorBase {
     if (down_fresh) std::fill(st.down_excess, st.down_excess + 3, 0.0);
     if (up_fresh) st.up.Clear(model_.params);
     if (down_fresh) st.down.Clear(model_.params);
+    if (model_.params > model_.load_params) {  // before this sample, which may be a change's first
+      const int b = model_.params - model_.load_params;
+      if (up_fresh) st.up_onset.Keep(st.theta.tail(b), st.covariance.bottomRightCorner(b, b), s.t);
+      if (down_fresh) st.down_onset.Keep(st.theta.tail(b), st.covariance.bottomRightCorner(b, b), s.t);
+    }
     if (alarm) {
       const double* pending = st.detector.alarm_side > 0 ? st.up_excess : st.down_excess;
       st.force_excess -= pending[0];
@@ -119,7 +125,11 @@ class KalmanEstimator final : public LinearEstimatorBase {
       st.samples -= pending[2];
       std::fill(st.up_excess, st.up_excess + 3, 0.0);
       std::fill(st.down_excess, st.down_excess + 3, 0.0);
-      Restart(st, st.detector.alarm_side > 0 ? st.up : st.down);
+      if (st.detector.alarm_side > 0) {
+        Restart(st, st.up, st.up_onset);
+      } else {
+        Restart(st, st.down, st.down_onset);
+      }
       st.up.Clear(model_.params);
       st.down.Clear(model_.params);
       model_.Predict(phi, y, st.theta, st.covariance, st.force_var, st.torque_var, &pred);  // from the new load
@@ -192,26 +202,18 @@ class KalmanEstimator final : public LinearEstimatorBase {
     st.built_torque_var = st.torque_var;
   }
 
-  // A change of load: the load's parameters start again from the prior, uncorrelated with the
-  // bias, which keeps its estimate and covariance; the samples since the change's onset (before
-  // this one, which the update adds) then inform the new load, the bias taken at its estimate.
-  void Restart(State& st, const Sums& since) const {
+  // A change of load: the least-squares fit of the samples since the change's onset (before this
+  // one, which the update adds), with the bias as the filter had it just before that onset (aged
+  // by its walk) and the broad prior: the joint posterior, load and bias correlated as the data
+  // makes them. The bias at the onset, not now: the filter has since fitted the change's samples
+  // with the old load, which bends the bias towards the change; and not fixed at its estimate,
+  // which would leave its uncertainty out of the new load's covariance, so that the innovations
+  // that follow come out too large and correlated, and the detector alarms again.
+  void Restart(State& st, const Sums& since, const KeptBias& onset) const {
     ++st.restarts;
-    const int l = model_.load_params, p = model_.params;
-    if (p > l) st.kept.Keep(st.theta.tail(p - l), st.covariance.bottomRightCorner(p - l, p - l), st.last_t);
+    if (onset.any) st.kept.Keep(onset.mean, onset.covariance, onset.t);
     st.load = since;
-    MatP info = since.force_info / st.force_var + since.torque_info / st.torque_var;
-    VecP rhs = since.force_rhs / st.force_var + since.torque_rhs / st.torque_var;
-    MatP ll = info.topLeftCorner(l, l);
-    for (int i = 0; i < l; ++i) ll(i, i) += 1.0 / (model_.prior_std[i] * model_.prior_std[i]);
-    VecP r = rhs.head(l);
-    if (p > l) r.noalias() -= info.topRightCorner(l, p - l) * st.theta.tail(p - l);
-    const Eigen::LDLT<MatP> ldlt(ll);
-    MatP identity = MatP::Identity(l, l);
-    st.covariance.topLeftCorner(l, l) = ldlt.solve(identity);
-    st.theta.head(l) = ldlt.solve(r);
-    st.covariance.topRightCorner(l, p - l).setZero();
-    st.covariance.bottomLeftCorner(p - l, l).setZero();
+    Refit(st, st.last_t);
   }
 
   Config config_;

@@ -113,14 +113,14 @@ struct Case {
 
 struct Simulation {
   std::string name;
-  std::map<std::string, double> estimator_keys;  // applied where an estimator has the key
+  std::map<std::string, std::string> estimator_keys;  // applied where an estimator has the key
   std::vector<Case> cases;
   ExperimentConfig experiment;
 
   template <class A>
   void Visit(A& a) {
     a("name", name, Doc("the simulation's name (its run folder under scenarios/)").Required());
-    a("estimator_keys", estimator_keys, Doc("estimator keys set where an estimator has them, e.g. tool.tare_duration"));
+    a("estimator_keys", estimator_keys, Doc("estimator keys set where an estimator has them, e.g. tool.tare_duration or estimate_inertia"));
     a("cases", cases, Doc("the windows of this simulation to score").Required());
   }
 };
@@ -353,10 +353,8 @@ int EvaluateEstimators(const EvaluateOptions& o) {
     }
     const WristLog log = ReadWristLog((run.out_dir / (info.wrist_sensors.front() + ".csv")).string(), false);
     const PayloadTruth truth = ReadPayloadTruth((run.out_dir / "trace.csv").string());
-    std::map<std::string, std::string> keys;
-    for (const auto& [key, value] : sim.estimator_keys) keys[key] = detail::FormatDouble(value);
     for (const auto& name : o.estimators) {
-      const auto estimator = BuildEstimator(name, o.overrides, keys, &info);
+      const auto estimator = BuildEstimator(name, o.overrides, sim.estimator_keys, &info);
       for (const Case& c : cases) {
         const ReplayResult replay = ReplayWristLog(*estimator, log.samples, &truth, c.replay_from);
         rows.push_back({c.name, name, ScoreCase(c, log.samples, replay, truth)});

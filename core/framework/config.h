@@ -116,6 +116,13 @@ template <class T>
 struct IsVector : std::false_type {};
 template <class T>
 struct IsVector<std::vector<T>> : std::true_type {};
+/// A map from names to numbers or to scalar values given as text.
+template <class T>
+struct IsNameMap : std::false_type {};
+template <>
+struct IsNameMap<std::map<std::string, double>> : std::true_type {};
+template <>
+struct IsNameMap<std::map<std::string, std::string>> : std::true_type {};
 
 std::string FormatDouble(double v);
 std::string DescribeNode(const YAML::Node& node);
@@ -292,14 +299,17 @@ void ConfigReader::Read(const std::string& key_path, const YAML::Node& node, T& 
       parsed.push_back(std::move(element));
     }
     value = std::move(parsed);
-  } else if constexpr (std::is_same_v<T, std::map<std::string, double>>) {
-    if (!node.IsMap()) Fail(key_path, node, "a map of names to numbers", detail::DescribeNode(node));
+  } else if constexpr (detail::IsNameMap<T>::value) {
+    constexpr bool numbers = std::is_same_v<typename T::mapped_type, double>;
+    if (!node.IsMap()) {
+      Fail(key_path, node, numbers ? "a map of names to numbers" : "a map of names to values", detail::DescribeNode(node));
+    }
     T parsed;
     for (const auto& item : node) {
       // yaml-cpp throws its own exception for a key that is a list or a map.
       if (!item.first.IsScalar()) Fail(key_path, item.first, "a name as each key", detail::DescribeNode(item.first));
       const std::string name = item.first.Scalar();
-      double v = 0.0;
+      typename T::mapped_type v{};
       ReadScalar(key_path + "." + name, item.second, v, spec);
       if (!parsed.emplace(name, v).second) {
         Fail(key_path + "." + name, item.first, "each key once", "a duplicate key");
@@ -332,9 +342,15 @@ YAML::Node ConfigWriter::ToNode(const T& value) {
     for (const auto& element : value) list.push_back(ToNode(element));
     if constexpr (!detail::HasVisit<typename T::value_type>::value) list.SetStyle(YAML::EmitterStyle::Flow);
     return list;
-  } else if constexpr (std::is_same_v<T, std::map<std::string, double>>) {
+  } else if constexpr (detail::IsNameMap<T>::value) {
     YAML::Node map(YAML::NodeType::Map);
-    for (const auto& [k, v] : value) map[k] = detail::FormatDouble(v);
+    for (const auto& [k, v] : value) {
+      if constexpr (std::is_same_v<typename T::mapped_type, double>) {
+        map[k] = detail::FormatDouble(v);
+      } else {
+        map[k] = v;
+      }
+    }
     return map;
   } else if constexpr (std::is_base_of_v<Eigen::MatrixBase<T>, T>) {
     YAML::Node list(YAML::NodeType::Sequence);
@@ -365,7 +381,7 @@ void ConfigLister::operator()(const char* key, T& value, const FieldSpec& spec) 
     else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint64_t>) doc.type = "integer";
     else if constexpr (std::is_same_v<T, bool>) doc.type = "bool";
     else if constexpr (std::is_same_v<T, std::string>) doc.type = spec.is_path() ? "path" : "string";
-    else if constexpr (std::is_same_v<T, std::map<std::string, double>>) doc.type = "map";
+    else if constexpr (detail::IsNameMap<T>::value) doc.type = "map";
     else if constexpr (detail::IsVector<T>::value) doc.type = "list";
     else doc.type = "vector";
     doc.default_text = spec.required() ? std::string("(required)") : EmitYaml(ConfigWriter::ToNode(value));

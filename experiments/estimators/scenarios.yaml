@@ -11,10 +11,6 @@ experiment:
     type: simbody_humanoid
     simbody_humanoid:
       model: mahru
-      # The recordings the tables of docs/estimators.md were measured on. `kalman`'s score on
-      # fast_shaking depends on the log itself: on the one the default integrator makes, which is
-      # as close to a tight reference, it raises a false alarm (docs/estimators.md).
-      integrator: cvode_bdf
       # F/T noise as on the robot: sigma_f = 0.1 N, sigma_n = 0.005 N m.
       noise:
         ft_force: {white: 0.1, bias: 0}
@@ -70,7 +66,11 @@ simulations:
             - {joint: r_elbow, amplitude: 0.15, frequency: 0.3, start: 0.5}
     cases:
       - {name: slow_motion, replay_from: 0.5, eval_from: 1.5, eval_to: 2.5}
+  # The wrist turns at up to 35 rad/s²: the held body's inertia torque is then many times the
+  # torque noise, and a fit without it takes that misfit for changes of load (docs/estimators.md,
+  # "Conformance"). The linear fits fit it here, as ceres_inertial always does.
   - name: fast_shaking
+    estimator_keys: {estimate_inertia: true}
     experiment:
       duration: 2.5
       control_rate: 250

@@ -176,8 +176,8 @@ TEST_P(LinearEstimator, AStepOfLoadKeepsTheBias) {
     return t < step ? kLoad : Load(kLoad.mass + 2.0, Eigen::Vector3d(0.0, 0.01, 0.05));
   });
   const Fed r = Feed(*estimator, samples);
-  // kalman may alarm again shortly after the step: the new load's first estimate takes the bias
-  // at its estimate, uncorrelated with it, which its next innovations can tell apart.
+  // kalman may alarm again shortly after the step: its new load is fitted from the few samples
+  // since the onset, which its next innovations can still tell apart.
   if (GetParam() == "recursive_ls") {
     EXPECT_EQ(r.restarts(), 1);
   }
@@ -191,6 +191,37 @@ TEST_P(LinearEstimator, AStepOfLoadKeepsTheBias) {
     ASSERT_TRUE(e.valid) << "t = " << t;
     ASSERT_LE(std::abs(e.mass - 3.166) / 3.166, 0.01) << "t = " << t << ": " << e.mass << " kg";
   }
+}
+
+// A shaking wrist (tests/support/shaking_wrist.h, angular accelerations up to 14 rad/s²) holding
+// a 2 kg box of 0.01–0.02 kg·m² about its CoM, 6 cm out: the inertia's torque, up to 0.4 N·m, is
+// 80 times the torque noise. Fitted with the inertia, the innovations are white and the detector
+// stays quiet. Left out, that torque is a misfit that follows the motion, correlated from sample
+// to sample, and both estimators take it for changes of load within the first second
+// (`recursive_ls` 71 alarms over these 10 s, `kalman` 55; a point mass 6 cm out, 3 each): under
+// motion this fast the inertia belongs in the model (docs/estimators.md, "Conformance").
+TEST_P(LinearEstimator, ShakingWithTheInertiaFittedIsNoChangeOfLoad) {
+  const auto estimator = Build(GetParam(), "{tool: {source: none}, estimate_inertia: true}");
+  RigidBodyInertia box = Load(2.0, Eigen::Vector3d(0.02, 0.01, 0.06));
+  box.inertia = Eigen::Vector3d(0.02, 0.015, 0.01).asDiagonal();
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  std::vector<WristSample> samples;
+  for (int k = 0; k < 10000; ++k) {
+    WristSample s = testing::ShakingWristMotion(0.001 * k);
+    const Wrench w = CalcBodyWrench(box, s);
+    for (int i = 0; i < 3; ++i) {
+      s.wrench.force[i] = w.force[i] + 0.1 * unit(rng);
+      s.wrench.torque[i] = w.torque[i] + 0.005 * unit(rng);
+    }
+    samples.push_back(s);
+  }
+  const Fed r = Feed(*estimator, samples);
+  const PayloadEstimate& e = r.estimates.back();
+  EXPECT_EQ(r.restarts(), 0) << "alarms on a load that did not change";
+  ASSERT_TRUE(e.valid);
+  EXPECT_LE(std::abs(e.mass - box.mass) / box.mass, 0.01) << "mass " << e.mass << " kg";
+  EXPECT_LE((e.com - box.com).norm(), 0.002) << "CoM " << e.com.transpose();
 }
 
 // A still hand with no bias fitted: mass and the CoM perpendicular to gravity from one pose; the
