@@ -1,7 +1,7 @@
 // ceres_inertial on synthetic wrist samples from a known load (the Newton–Euler wrench, plus F/T
 // noise σ_f = 0.1 N, σ_n = 0.005 N·m, seeded): its solutions are rigid bodies where the linear
-// fit's are not, spikes stay out of the fit, and steps, ramps and knocks of load are followed by
-// the shared detector.
+// fit's are not, spikes stay out of the fit; and every estimator with the shared detector follows
+// steps, ramps, unloads and knocks of load.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -178,12 +178,15 @@ TEST(CeresInertial, SpikesOnOnePercentOfTheSamplesDoNotMoveTheMass) {
   EXPECT_GE(r.Column("outliers"), count / 2) << "spikes kept out of the fit (" << count << " spikes)";
 }
 
+// Steps, ramps, unloads and knocks, for every estimator with the shared detector.
+class LoadChange : public ::testing::TestWithParam<std::string> {};
+
 // A step of load, 1 kg → 2 kg at t = 1 s: within 1 % of the new mass 0.2 s after the step. One
 // alarm for the step, and at most one more: the onset the CUSUM names is where its statistic last
 // left zero, which noise can put a few samples before the step, and the new load's first fit,
 // which holds them, can be off enough for the next samples to alarm again.
-TEST(CeresInertial, AStepOfLoadIsFollowedWithinAFifthOfASecond) {
-  const auto estimator = Build("ceres_inertial");
+TEST_P(LoadChange, AStepOfLoadIsFollowedWithinAFifthOfASecond) {
+  const auto estimator = Build(GetParam());
   const auto samples = MakeSamples(0.0, 2.0, [](double t) { return t < 1.0 ? 1.0 : 2.0; }, NoForce);
   const Replay r = Feed(*estimator, samples);
   const auto before = WorstRelativeError(samples, r, 0.5, 0.999);
@@ -196,8 +199,8 @@ TEST(CeresInertial, AStepOfLoadIsFollowedWithinAFifthOfASecond) {
 
 // The Fig. 6 load: 2 kg put in over 0.5 s (smooth step) onto 1.5 kg. Within 1 % of the new
 // mass 0.2 s after the ramp ends, and within 1 % of the old one before it starts.
-TEST(CeresInertial, ALoadPutInOverHalfASecondIsFollowed) {
-  const auto estimator = Build("ceres_inertial");
+TEST_P(LoadChange, ALoadPutInOverHalfASecondIsFollowed) {
+  const auto estimator = Build(GetParam());
   auto smooth = [](double x) {
     const double s = std::clamp(x, 0.0, 1.0);
     return s * s * (3 - 2 * s);
@@ -208,14 +211,33 @@ TEST(CeresInertial, ALoadPutInOverHalfASecondIsFollowed) {
   EXPECT_LE(before.first, 0.01) << "before the ramp: " << 100 * before.first << " % at t = " << before.second;
   const auto after = WorstRelativeError(samples, r, 1.7, 2.5);
   EXPECT_LE(after.first, 0.01) << "after the ramp: " << 100 * after.first << " % at t = " << after.second;
-  std::cout << "restarts during the ramp: " << r.Column("restarts") << "\n";
+  EXPECT_GE(r.Column("restarts"), 1) << "the ramp is a change";
+}
+
+// The load taken out, 2 kg → nothing at t = 1 s: within 20 g of zero 0.2 s later (the acceptance's
+// bound below 2 kg, where 1 % would ask for less than the noise allows so soon).
+TEST_P(LoadChange, AnUnloadIsFollowedWithinAFifthOfASecond) {
+  const auto estimator = Build(GetParam());
+  const auto samples = MakeSamples(0.0, 2.0, [](double t) { return t < 1.0 ? 2.0 : 0.0; }, NoForce);
+  const Replay r = Feed(*estimator, samples);
+  double worst = 0.0, when = NAN;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (samples[k].wrist.t < 1.2) continue;
+    const double error = std::abs(r.estimates[k].mass - samples[k].mass);
+    if (!r.estimates[k].valid || error > worst) {
+      worst = r.estimates[k].valid ? error : INFINITY;
+      when = samples[k].wrist.t;
+    }
+  }
+  EXPECT_LE(worst, 0.02) << "after the unload: " << worst << " kg at t = " << when;
+  EXPECT_GE(r.Column("restarts"), 1);
 }
 
 // A knock on the basket, 40 N for 50 ms straight down, is a change of the wrench like any other
 // (no sensor on the wrist tells them apart while it lasts): followed, and when it ends the 2 kg
 // are back within 1 % in 0.2 s.
-TEST(CeresInertial, AKnockIsFollowedAndLeftBehind) {
-  const auto estimator = Build("ceres_inertial");
+TEST_P(LoadChange, AKnockIsFollowedAndLeftBehind) {
+  const auto estimator = Build(GetParam());
   const auto samples = MakeSamples(0.0, 2.0, [](double) { return 2.0; }, [&](double t) {
     return t >= 1.0 && t < 1.05 ? Eigen::Vector3d(40.0 * kGravity.normalized()) : Eigen::Vector3d::Zero();
   });
@@ -225,6 +247,8 @@ TEST(CeresInertial, AKnockIsFollowedAndLeftBehind) {
   const auto after = WorstRelativeError(samples, r, 1.25, 2.0);
   EXPECT_LE(after.first, 0.01) << "after the knock: " << 100 * after.first << " % at t = " << after.second;
 }
+
+INSTANTIATE_TEST_SUITE_P(Builtins, LoadChange, ::testing::Values("ceres_inertial", "recursive_ls", "kalman"));
 
 }  // namespace
 }  // namespace counterpoise
