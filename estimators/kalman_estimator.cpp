@@ -113,10 +113,13 @@ class KalmanEstimator final : public LinearEstimatorBase {
     if (down_fresh) std::fill(st.down_excess, st.down_excess + 3, 0.0);
     if (up_fresh) st.up.Clear(model_.params);
     if (down_fresh) st.down.Clear(model_.params);
-    if (model_.params > model_.load_params) {  // before this sample, which may be a change's first
+    if (model_.params > model_.load_params) {
+      // The bias where a side leaves zero, before this sample (its first) updates the state.
       const int b = model_.params - model_.load_params;
-      if (up_fresh) st.up_onset.Keep(st.theta.tail(b), st.covariance.bottomRightCorner(b, b), s.t);
-      if (down_fresh) st.down_onset.Keep(st.theta.tail(b), st.covariance.bottomRightCorner(b, b), s.t);
+      const bool up_left = up_fresh && (st.detector.up > 0 || (alarm && st.detector.alarm_side > 0));
+      const bool down_left = down_fresh && (st.detector.down > 0 || (alarm && st.detector.alarm_side < 0));
+      if (up_left) st.up_onset.Keep(st.theta.tail(b), st.covariance.bottomRightCorner(b, b), s.t);
+      if (down_left) st.down_onset.Keep(st.theta.tail(b), st.covariance.bottomRightCorner(b, b), s.t);
     }
     if (alarm) {
       const double* pending = st.detector.alarm_side > 0 ? st.up_excess : st.down_excess;
