@@ -42,6 +42,7 @@ struct DcmWalkingConfig {
   double k_posture = 1.0;
   double k_foot = 20.0;
   bool deflection_compensation = true;
+  std::string multibody_correction = "none";
   WalkingPlanConfig walk;
 
   template <class A>
@@ -65,6 +66,12 @@ struct DcmWalkingConfig {
     a("deflection_compensation", deflection_compensation,
       Doc("add to each leg joint's command the deflection its servo stiffness gives under the planned "
           "floor reaction, so the legs reach the resolved posture under load (docs/walking.md)"));
+    a("multibody_correction", multibody_correction,
+      Doc("correct the pendulum's ZMP, DCM and CoM references by the ZMP offset that the nominal "
+          "robot's whole-body motion along the pattern adds to its pendulum's, predicted once before "
+          "the run; with _and_deflection the deflection compensation also takes the floor reaction "
+          "at the ZMP so predicted (docs/walking.md)")
+          .OneOf({"none", "pendulum", "pendulum_and_deflection"}));
     a("walk", walk, Doc("the footstep plan and its timing (docs/walking.md)"));
   }
 };
@@ -78,6 +85,40 @@ struct SideFoot {
   std::string leg;
   Eigen::Vector3d sole_centre = Eigen::Vector3d::Zero();
   std::vector<int> joints;  // the leg's actuated joints
+};
+
+// The multibody correction (docs/walking.md). The pattern's pendulum has all the mass at the CoM;
+// the robot's ZMP differs from the pendulum's ZMP c − c̈/ω² by what its limbs' motion about the
+// CoM adds, mostly the swing leg's. For the nominal robot moving along the pattern the offset δp
+// is known before the run: the controller's own resolution is rolled out on its kinematic model
+// (the robot moving exactly as commanded), and the point-mass ZMP of that motion, minus the
+// pendulum ZMP of its CoM, is δp(t). The pendulum is then asked for the ZMP p_d − δp, so that the
+// robot's lands on p_d; its DCM and CoM references follow from the pendulum with that ZMP:
+// ξ̇ = ω(ξ − p_d + δp) gives ξ_d + η with η̇ = ω(η + δp), solved backward from η = 0 after the
+// pattern's end, and ċ = ω(ξ − c) gives c_d + γ with γ̇ = ω(η − γ), forward from γ = 0.
+struct MultibodyOffsets {
+  struct Sample {
+    Eigen::Vector2d zmp = Eigen::Vector2d::Zero();  // δp
+    Eigen::Vector2d dcm = Eigen::Vector2d::Zero();  // η
+    Eigen::Vector2d com = Eigen::Vector2d::Zero();  // γ
+  };
+  double step = 0.0;  // sampling interval [s]
+  std::vector<Sample> samples;  // at t = k·step of the pattern's time
+
+  /// Linear between samples; zero before the pattern and after its end.
+  Sample At(double t) const {
+    Sample out;
+    if (samples.size() < 2 || t <= 0.0) return out;
+    const double u = t / step;
+    const std::size_t k = static_cast<std::size_t>(u);
+    if (k + 1 >= samples.size()) return out;
+    const double a = u - static_cast<double>(k);
+    const Sample &s0 = samples[k], &s1 = samples[k + 1];
+    out.zmp = (1 - a) * s0.zmp + a * s1.zmp;
+    out.dcm = (1 - a) * s0.dcm + a * s1.dcm;
+    out.com = (1 - a) * s0.com + a * s1.com;
+    return out;
+  }
 };
 
 class DcmWalking final : public BalanceController {
@@ -112,6 +153,7 @@ class DcmWalking final : public BalanceController {
     }
     hands_ = FindPayloadHands(*robot_, info_.wrist_sensors, "dcm_walking");
     ActuatedJointLimits(robot_->robot, &lower_, &upper_);
+    deflection_offset_ = config.multibody_correction == "pendulum_and_deflection";
     const RobotDescription& urdf = robot_->robot;
     stiffness_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(urdf.actuated.size()));
     for (std::size_t j = 0; j < urdf.actuated.size(); ++j) {
@@ -151,6 +193,9 @@ class DcmWalking final : public BalanceController {
     int support = 0;
     double swing_error = 0.0;
     int saturated = 0;
+    Vector6d base_twist = Vector6d::Zero();  // the root's, with the last q̇ (Track)
+    MultibodyOffsets offsets;  // empty with multibody_correction none
+    MultibodyOffsets::Sample offset;  // this tick's
   };
 
   std::unique_ptr<ComponentState> AllocateState(const RunContext&) const override {
@@ -178,6 +223,7 @@ class DcmWalking final : public BalanceController {
     state->com_height = state->data.com.z() - 0.5 * (stance.sole_centre[0].z() + stance.sole_centre[1].z());
     state->pattern.emplace(config_.walk, stance, state->com_height, info_.gravity);
     state->support = static_cast<int>(config_.walk.first_swing == "left" ? FootSide::kRight : FootSide::kLeft);
+    if (config_.multibody_correction != "none") RollOut(*state);
     return state;
   }
 
@@ -202,36 +248,15 @@ class DcmWalking final : public BalanceController {
     const WalkingPattern& pattern = *st.pattern;
     const WalkingReference& ref = st.reference = pattern.Evaluate(s.t - config_.start_time);
 
-    // The DCM law (header), on the model CoM corrected by its standing offset from the ZMP.
-    st.law.Step(pattern.omega(), dt, st.com.head<2>() + st.model_offset, ref.dcm, ref.zmp, s.zmp);
-
-    // Support and swing: the swing foot in single support, else the foot that landed last.
-    int swing = -1;
-    if (ref.single_support) {
-      swing = static_cast<int>(pattern.footsteps()[ref.step - 1].foot);
-      st.support = 1 - swing;
-    } else if (ref.step > 0) {
-      st.support = static_cast<int>(pattern.footsteps()[ref.step - 1].foot);
-    }
-    Vector6d twist = Vector6d::Zero();
-    st.swing_error = 0.0;
-    if (swing >= 0) twist = SwingTwist(st, swing, ref.feet[swing]);
-
-    Eigen::Vector3d com_velocity;
-    com_velocity.head<2>() = st.law.velocity;
-    com_velocity.z() = config_.k_height * (st.com_height - (st.com.z() - SupportHeight(st)));
-    // The pelvis keeps its initial roll and pitch and turns with the feet's mean heading.
-    const double heading = MeanHeading(ref.feet[0].yaw, ref.feet[1].yaw) - st.heading0;
-    const Eigen::Matrix3d R_des = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix() * st.base_rotation0;
-    const Eigen::Matrix3d R = st.data.pose[resolvers_[st.support]->root_link()].rotation;
-    const Eigen::AngleAxisd error(R_des * R.transpose());
-    const Eigen::Vector3d omega = config_.k_orientation * error.angle() * error.axis();
-    const BodyResolver& resolver = *resolvers_[st.support];
-    const Eigen::VectorXd& qd =
-        resolver.Resolve(st.data, com_velocity, omega, st.q0, st.q_cmd, st.work[st.support].get(),
-                         swing >= 0 ? &twist : nullptr)
-            .joint_velocity;
-    st.saturated = IntegrateJointVelocities(qd, config_.max_joint_speed, lower_, upper_, dt, &st.q_cmd, &st.qd);
+    // The DCM law (header), on the model CoM corrected by its standing offset from the ZMP, with
+    // the pendulum's references corrected by the multibody offset (MultibodyOffsets): the
+    // measured ZMP, less the offset the motion is predicted to add, is the pendulum's.
+    st.offset = st.offsets.At(s.t - config_.start_time);
+    Zmp pendulum_zmp = s.zmp;
+    pendulum_zmp.position -= st.offset.zmp;
+    st.law.Step(pattern.omega(), dt, st.com.head<2>() + st.model_offset, ref.dcm + st.offset.dcm,
+                ref.zmp - st.offset.zmp, pendulum_zmp);
+    const int swing = Track(ref, st.law.velocity, dt, &st);
     st.q_out = st.q_cmd;
     if (config_.deflection_compensation) CompensateDeflection(swing, &st);
     command->q = st.q_out;
@@ -258,7 +283,7 @@ class DcmWalking final : public BalanceController {
     if (!st.started) return false;
     // What the corrected model CoM follows, and with it the true CoM, whose standing offset from
     // the model's the correction takes out (Update).
-    *com = st.reference.com;
+    *com = st.reference.com + st.offset.com;
     return true;
   }
 
@@ -266,7 +291,7 @@ class DcmWalking final : public BalanceController {
     return {"com_x",         "com_y",         "com_z",        "augment_mass", "dcm_x",        "dcm_y",
             "dcm_ref_x",     "dcm_ref_y",     "com_ref_x",    "com_ref_y",    "zmp_ref_x",    "zmp_ref_y",
             "zmp_desired_x", "zmp_desired_y", "zmp_offset_x", "zmp_offset_y", "support_foot", "step",
-            "swing_error",   "saturated"};
+            "swing_error",   "saturated",     "zmp_multibody_x", "zmp_multibody_y"};
   }
   void AppendTrace(const ComponentState& base_state, std::vector<double>* row) const override {
     const State& st = base_state.As<State>();
@@ -274,14 +299,132 @@ class DcmWalking final : public BalanceController {
     for (const PointMass& p : st.extra) mass += p.mass;
     const WalkingReference& r = st.reference;
     // The pattern's CoM and DCM are where the corrected model CoM goes: shown in model terms.
-    const Eigen::Vector2d com_ref = r.com - st.model_offset, dcm_ref = r.dcm - st.model_offset;
+    // Both as the stabiliser tracks them, with the multibody correction.
+    const Eigen::Vector2d com_ref = r.com + st.offset.com - st.model_offset;
+    const Eigen::Vector2d dcm_ref = r.dcm + st.offset.dcm - st.model_offset;
     row->insert(row->end(), {st.com.x(), st.com.y(), st.com.z(), mass, st.law.dcm.x(), st.law.dcm.y(), dcm_ref.x(),
                              dcm_ref.y(), com_ref.x(), com_ref.y(), r.zmp.x(), r.zmp.y(), st.law.zmp_desired.x(),
                              st.law.zmp_desired.y(), st.law.offset.x(), st.law.offset.y(), static_cast<double>(st.support),
-                             static_cast<double>(r.step), st.swing_error, static_cast<double>(st.saturated)});
+                             static_cast<double>(r.step), st.swing_error, static_cast<double>(st.saturated),
+                             st.offset.zmp.x(), st.offset.zmp.y()});
   }
 
  private:
+  // Support and swing for `ref`, and one tick of the resolution: the CoM moving horizontally with
+  // `com_velocity`, held at its height above the support sole, the pelvis upright and turning with
+  // the feet, the swing foot on the pattern. Integrates st->q_cmd; returns the swing foot, or −1.
+  int Track(const WalkingReference& ref, const Eigen::Vector2d& com_velocity_xy, double dt, State* st_ptr) const {
+    State& st = *st_ptr;
+    const WalkingPattern& pattern = *st.pattern;
+    // Support and swing: the swing foot in single support, else the foot that landed last.
+    int swing = -1;
+    if (ref.single_support) {
+      swing = static_cast<int>(pattern.footsteps()[ref.step - 1].foot);
+      st.support = 1 - swing;
+    } else if (ref.step > 0) {
+      st.support = static_cast<int>(pattern.footsteps()[ref.step - 1].foot);
+    }
+    Vector6d twist = Vector6d::Zero();
+    st.swing_error = 0.0;
+    if (swing >= 0) twist = SwingTwist(st, swing, ref.feet[swing]);
+
+    Eigen::Vector3d com_velocity;
+    com_velocity.head<2>() = com_velocity_xy;
+    com_velocity.z() = config_.k_height * (st.com_height - (st.com.z() - SupportHeight(st)));
+    // The pelvis keeps its initial roll and pitch and turns with the feet's mean heading.
+    const double heading = MeanHeading(ref.feet[0].yaw, ref.feet[1].yaw) - st.heading0;
+    const Eigen::Matrix3d R_des = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix() * st.base_rotation0;
+    const Eigen::Matrix3d R = st.data.pose[resolvers_[st.support]->root_link()].rotation;
+    const Eigen::AngleAxisd error(R_des * R.transpose());
+    const Eigen::Vector3d omega = config_.k_orientation * error.angle() * error.axis();
+    const BodyResolver& resolver = *resolvers_[st.support];
+    const BodyResolution& res = resolver.Resolve(st.data, com_velocity, omega, st.q0, st.q_cmd, st.work[st.support].get(),
+                         swing >= 0 ? &twist : nullptr);
+    const Eigen::VectorXd& qd = res.joint_velocity;
+    // The base twist that goes with q̇ once the speed limit has scaled it (RollOut).
+    const double fastest = qd.cwiseAbs().maxCoeff();
+    st.base_twist = (fastest > config_.max_joint_speed ? config_.max_joint_speed / fastest : 1.0) * res.base_twist;
+    st.saturated = IntegrateJointVelocities(qd, config_.max_joint_speed, lower_, upper_, dt, &st.q_cmd, &st.qd);
+    return swing;
+  }
+
+  // MultibodyOffsets (above) for `st`'s pattern: the nominal robot, from its initial posture,
+  // commanded by Track along the pattern's own CoM velocity and posed exactly as commanded, its
+  // root moving with the resolution's base twist (which keeps the support foot still). Sampled at
+  // 1 ms, the control period of the walking experiments; the link masses' accelerations are central
+  // differences of their positions.
+  void RollOut(State& target) const {
+    const WalkingPattern& pattern = *target.pattern;
+    const double h = 1e-3, omega = pattern.omega(), g = info_.gravity;
+    State st(*model_);
+    for (int side = 0; side < 2; ++side) st.work[side] = resolvers_[side]->AllocateWork();
+    st.pattern = target.pattern;
+    st.q0 = target.q0;
+    st.q_cmd = target.q0;
+    st.qd = Eigen::VectorXd::Zero(target.q0.size());
+    st.foot_rotation0 = target.foot_rotation0;
+    st.com_height = target.com_height;
+    st.heading0 = target.heading0;
+    st.support = target.support;
+    Pose root = CalcStandingRootPose(*robot_, target.q0);
+    st.base_rotation0 = root.rotation;
+    const std::size_t n = static_cast<std::size_t>(std::ceil(pattern.duration() / h)) + 1;
+    const int links = model_->num_links();
+    std::array<std::vector<Eigen::Vector3d>, 3> p;  // link CoMs at samples k−1, k, k+1
+    for (auto& v : p) v.resize(links);
+    MultibodyOffsets& out = target.offsets;
+    out.step = h;
+    out.samples.assign(n, {});
+    const std::vector<PointMass> nominal;  // nothing held
+    auto pose = [&](std::vector<Eigen::Vector3d>* points) {
+      UpdateKinematics(*model_, st.q_cmd, root, &st.data);
+      UpdateCenterOfMass(*model_, nominal, &st.data);
+      st.com = st.data.com;
+      for (int i = 0; i < links; ++i) (*points)[i] = st.data.pose[i] * model_->link(i).com;
+    };
+    pose(&p[2]);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      // Advance from sample k (posed, in p[2]) to k + 1, the support foot staying where it is.
+      std::rotate(p.begin(), p.begin() + 1, p.end());
+      const WalkingReference ref = pattern.Evaluate(static_cast<double>(k) * h);
+      Track(ref, ref.com_velocity, h, &st);
+      root.translation += h * st.base_twist.head<3>();
+      const Eigen::Vector3d w = st.base_twist.tail<3>();
+      if (w.norm() > 0) root.rotation = Eigen::AngleAxisd(w.norm() * h, w.normalized()).toRotationMatrix() * root.rotation;
+      pose(&p[2]);
+      if (k == 0) continue;
+      // Sample k from k − 1, k, k + 1: the point masses' ZMP, less the pendulum's of their CoM.
+      Eigen::Vector2d moment = Eigen::Vector2d::Zero();
+      Eigen::Vector3d com = Eigen::Vector3d::Zero(), com_acc = Eigen::Vector3d::Zero();
+      double load = 0.0;
+      for (int i = 0; i < links; ++i) {
+        const double m = model_->link(i).mass;
+        if (m == 0.0) continue;
+        const Eigen::Vector3d& x = p[1][i];
+        const Eigen::Vector3d a = (p[2][i] - 2.0 * x + p[0][i]) / (h * h);
+        moment.x() += m * (x.x() * (a.z() + g) - x.z() * a.x());
+        moment.y() += m * (x.y() * (a.z() + g) - x.z() * a.y());
+        load += m * (a.z() + g);
+        com += m * x;
+        com_acc += m * a;
+      }
+      const double mass = model_->mass();
+      com /= mass;
+      com_acc /= mass;
+      out.samples[k].zmp = moment / load - (com.head<2>() - com_acc.head<2>() / (omega * omega));
+    }
+    // η backward from zero after the end, γ forward from zero, each exact for δp linear over a
+    // sample interval's mean.
+    const double decay = std::exp(-omega * h);
+    for (std::size_t k = n - 1; k-- > 0;) {
+      const Eigen::Vector2d mean = 0.5 * (out.samples[k].zmp + out.samples[k + 1].zmp);
+      out.samples[k].dcm = decay * out.samples[k + 1].dcm - (1.0 - decay) * mean;
+    }
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      const Eigen::Vector2d mean = 0.5 * (out.samples[k].dcm + out.samples[k + 1].dcm);
+      out.samples[k + 1].com = decay * out.samples[k].com + (1.0 - decay) * mean;
+    }
+  }
 
   // A position servo of stiffness k_p holds its joint τ/k_p short of the command under a load τ.
   // Statics give the leg joints' loads: the joints exert on the floor the reaction's opposite, so
@@ -290,6 +433,10 @@ class DcmWalking final : public BalanceController {
   // single support, shared in double support by where the desired ZMP lies between the sole
   // centres, each share at its sole centre.
   void CompensateDeflection(int swing, State* st) const {
+    // Where the floor is expected to push: the desired ZMP, plus, with pendulum_and_deflection,
+    // what the motion is predicted to add to it.
+    Eigen::Vector2d zmp = st->law.zmp_desired;
+    if (deflection_offset_) zmp += st->offset.zmp;
     const double weight = st->data.mass * info_.gravity;
     std::array<double, 2> share{0.0, 0.0};
     std::array<Eigen::Vector3d, 2> centre;
@@ -301,7 +448,7 @@ class DcmWalking final : public BalanceController {
       share[1 - swing] = 1.0;
     } else {
       const Eigen::Vector2d across = (centre[0] - centre[1]).head<2>();
-      const double s = across.dot(st->law.zmp_desired - centre[1].head<2>()) / across.squaredNorm();
+      const double s = across.dot(zmp - centre[1].head<2>()) / across.squaredNorm();
       share[0] = std::clamp(s, 0.0, 1.0);
       share[1] = 1.0 - share[0];
     }
@@ -309,7 +456,7 @@ class DcmWalking final : public BalanceController {
       if (share[side] == 0.0) continue;
       const Pose& foot = st->data.pose[feet_[side].link];
       Eigen::Vector3d point = centre[side];
-      if (swing >= 0) point.head<2>() = st->law.zmp_desired;
+      if (swing >= 0) point.head<2>() = zmp;
       Eigen::Matrix<double, 6, 1> wrench;
       wrench.head<3>() = share[side] * weight * Eigen::Vector3d::UnitZ();
       wrench.tail<3>() = (point - foot.translation).cross(wrench.head<3>());
@@ -363,6 +510,7 @@ class DcmWalking final : public BalanceController {
   std::array<std::unique_ptr<BodyResolver>, 2> resolvers_;
   std::vector<PayloadHand> hands_;
   Eigen::VectorXd lower_, upper_;
+  bool deflection_offset_ = false;  // multibody_correction pendulum_and_deflection
   Eigen::VectorXd stiffness_;  // each actuated joint's servo k_p from the model description
 };
 
