@@ -49,5 +49,24 @@ TEST(Walking, MahruWalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
   }
 }
 
+// JVRC-1, whose URDF is not shipped (plants/models/jvrc1.yaml), takes the same ten steps with the
+// multibody correction in the pendulum and in the deflection compensation (docs/walking.md), its
+// feet within the 1 cm of the acceptance and its ZMP inside the support polygon throughout.
+TEST(Walking, Jvrc1WalksTenStepsWithTheMultibodyCorrection) {
+  const std::string jvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
+  if (!std::filesystem::exists(jvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << jvrc1;
+  const ExperimentConfig config =
+      LoadExperiment(testing::SourcePath("experiments/walking/straight.yaml"),
+                     {"plant.simbody_humanoid.model=" + jvrc1,
+                      "controller.dcm_walking.multibody_correction=pendulum_and_deflection"});
+  const auto dir = testing::FreshDir("walking_jvrc1");
+  const RunSummary summary = RunExperiment(config, {dir / "out", false, "", false});
+  ASSERT_EQ(summary.outcome, Outcome::kCompleted) << summary.message;
+  const nlohmann::json metrics = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
+  EXPECT_EQ(metrics.at("steps_completed").get<int>(), 10);
+  EXPECT_LT(metrics.at("footstep_error_max_m").get<double>(), 0.01);
+  EXPECT_GT(metrics.at("zmp_margin_min_m").get<double>(), 0.0);
+}
+
 }  // namespace
 }  // namespace counterpoise
