@@ -42,7 +42,8 @@ struct DcmWalkingConfig {
   double k_posture = 1.0;
   double k_foot = 20.0;
   bool deflection_compensation = true;
-  std::string multibody_correction = "none";
+  std::string multibody_correction = "pendulum_and_deflection";
+  bool zmp_feedback = false;
   WalkingPlanConfig walk;
 
   template <class A>
@@ -72,6 +73,10 @@ struct DcmWalkingConfig {
           "the run; with _and_deflection the deflection compensation also takes the floor reaction "
           "at the ZMP so predicted (docs/walking.md)")
           .OneOf({"none", "pendulum", "pendulum_and_deflection"}));
+    a("zmp_feedback", zmp_feedback,
+      Doc("integrate the measured ZMP's deviation from the desired one into the pendulum (the law's Δ, "
+          "docs/dcm.md); off for walking, where Δ follows the swing's periodic ZMP excursions a quarter "
+          "period late and so amplifies them (docs/walking.md)"));
     a("walk", walk, Doc("the footstep plan and its timing (docs/walking.md)"));
   }
 };
@@ -252,8 +257,10 @@ class DcmWalking final : public BalanceController {
     // the pendulum's references corrected by the multibody offset (MultibodyOffsets): the
     // measured ZMP, less the offset the motion is predicted to add, is the pendulum's.
     st.offset = st.offsets.At(s.t - config_.start_time);
+    // Without zmp_feedback the law has no measured ZMP, and Δ stays zero.
     Zmp pendulum_zmp = s.zmp;
     pendulum_zmp.position -= st.offset.zmp;
+    pendulum_zmp.valid = pendulum_zmp.valid && config_.zmp_feedback;
     st.law.Step(pattern.omega(), dt, st.com.head<2>() + st.model_offset, ref.dcm + st.offset.dcm,
                 ref.zmp - st.offset.zmp, pendulum_zmp);
     const int swing = Track(ref, st.law.velocity, dt, &st);
