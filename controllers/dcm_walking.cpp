@@ -7,7 +7,10 @@
 //   u̇ = ω² (c − z_d + Δ)
 //
 // which, tracking exactly (e = Δ = 0), is the pattern's own pendulum c̈_d = ω²(c_d − p_d). The
-// gains are those of dcm_stabilizer (docs/dcm.md). The MECoM resolution takes the support leg as
+// gains are those of dcm_stabilizer (docs/dcm.md). Walking, Δ is off by default (zmp_feedback):
+// the measured ZMP swings with every step, and Δ, following it a quarter period late, amplified
+// the swings. The multibody correction (MultibodyOffsets, below) shifts the pendulum's references
+// by the ZMP offset the whole-body motion adds. The MECoM resolution takes the support leg as
 // its base section and the swing leg as an embedded Cartesian motion (Choi, Kim, Oh, You, T-RO
 // 2007): one resolver per support leg, chosen at each phase. The base switches to a foot when it
 // lands. docs/walking.md.

@@ -1,5 +1,6 @@
-// Walking on the Simbody plant: the straight-walking experiment takes its ten steps and lands each
-// foot within 1 cm of where the pattern planned it (the metrics, tests/unit/metrics_test.cpp).
+// Walking on the Simbody plant: the straight-walking experiment takes its ten steps, lands each
+// foot within 1 cm of where the pattern planned it and keeps its ZMP 1 cm inside the support
+// polygon (the metrics, tests/unit/metrics_test.cpp).
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -40,6 +41,7 @@ TEST(Walking, MahruWalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
     if (walk.At(i, "t") >= 1.0 && std::isfinite(walk.At(i, "zmp_margin"))) margin = std::min(margin, walk.At(i, "zmp_margin"));
   }
   EXPECT_NEAR(margin, metrics.at("zmp_margin_min_m").get<double>(), 1e-6);
+  EXPECT_GE(margin, 0.01);  // the acceptance's margin
 
   const auto plot = testing::RunCommand(std::string(COUNTERPOISE_CLI) + " plot " + (dir / "out").string() + " --dpi 50");
   if (plot.exit_code == 0) {
@@ -50,15 +52,14 @@ TEST(Walking, MahruWalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
 }
 
 // JVRC-1, whose URDF is not shipped (plants/models/jvrc1.yaml), takes the same ten steps with the
-// multibody correction in the pendulum and in the deflection compensation (docs/walking.md), its
-// feet within the 1 cm of the acceptance and its ZMP inside the support polygon throughout.
-TEST(Walking, Jvrc1WalksTenStepsWithTheMultibodyCorrection) {
+// same controller (docs/walking.md), its feet within the 1 cm of the acceptance and its ZMP inside
+// the support polygon throughout.
+TEST(Walking, Jvrc1WalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
   const std::string jvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
   if (!std::filesystem::exists(jvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << jvrc1;
   const ExperimentConfig config =
       LoadExperiment(testing::SourcePath("experiments/walking/straight.yaml"),
-                     {"plant.simbody_humanoid.model=" + jvrc1,
-                      "controller.dcm_walking.multibody_correction=pendulum_and_deflection"});
+                     {"plant.simbody_humanoid.model=" + jvrc1});
   const auto dir = testing::FreshDir("walking_jvrc1");
   const RunSummary summary = RunExperiment(config, {dir / "out", false, "", false});
   ASSERT_EQ(summary.outcome, Outcome::kCompleted) << summary.message;
