@@ -201,6 +201,7 @@ class DcmWalking final : public BalanceController {
     int support = 0;
     double swing_error = 0.0;
     int saturated = 0;
+    double nominal_com_z = 0.0;  // the CoM height without the held objects (UpdateModel)
     Vector6d base_twist = Vector6d::Zero();  // the root's, with the last q̇ (Track)
     MultibodyOffsets offsets;  // empty with multibody_correction none
     MultibodyOffsets::Sample offset;  // this tick's
@@ -340,7 +341,7 @@ class DcmWalking final : public BalanceController {
 
     Eigen::Vector3d com_velocity;
     com_velocity.head<2>() = com_velocity_xy;
-    com_velocity.z() = config_.k_height * (st.com_height - (st.com.z() - SupportHeight(st)));
+    com_velocity.z() = config_.k_height * (st.com_height - (st.nominal_com_z - SupportHeight(st)));
     // The pelvis keeps its initial roll and pitch and turns with the feet's mean heading.
     const double heading = MeanHeading(ref.feet[0].yaw, ref.feet[1].yaw) - st.heading0;
     const Eigen::Matrix3d R_des = Eigen::AngleAxisd(heading, Eigen::Vector3d::UnitZ()).toRotationMatrix() * st.base_rotation0;
@@ -390,6 +391,7 @@ class DcmWalking final : public BalanceController {
       UpdateKinematics(*model_, st.q_cmd, root, &st.data);
       UpdateCenterOfMass(*model_, nominal, &st.data);
       st.com = st.data.com;
+      st.nominal_com_z = st.com.z();
       for (int i = 0; i < links; ++i) (*points)[i] = st.data.pose[i] * model_->link(i).com;
     };
     pose(&p[2]);
@@ -510,6 +512,15 @@ class DcmWalking final : public BalanceController {
     }
     UpdateAugmentedModel(*model_, s, estimates, hands_, config_.augmentation, &st->data, &st->held, &st->extra);
     st->com = st->data.com;
+    // The CoM height held is the nominal robot's, the augmented CoM less the held objects, as the
+    // pattern's is: a load then changes the balance, not the posture, which would otherwise follow
+    // the held object's height, the one component of its CoM a static estimate does not see.
+    double moment = st->data.mass * st->com.z(), mass = st->data.mass;
+    for (const PointMass& p : st->extra) {
+      moment -= p.mass * (st->data.pose[p.link] * p.position).z();
+      mass -= p.mass;
+    }
+    st->nominal_com_z = moment / mass;
   }
 
   Config config_;
