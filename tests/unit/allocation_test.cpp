@@ -206,6 +206,16 @@ TEST(Allocation, DcmStabilizerTickAllocatesNothing) {
                       "controller.dcm_stabilizer.reference_window=0.01"});
 }
 
+// The walking controller with its defaults (the multibody correction, the deflection compensation,
+// the nominal CoM height), on a pattern short enough that the count sees the first weight shift
+// and the first single support, the swing leg moving, with the object augmented mid-count.
+TEST(Allocation, DcmWalkingTickAllocatesNothing) {
+  SKIP_WITHOUT_COUNTER();
+  CheckTick("mecom", {"controller.type=dcm_walking", "controller.dcm_walking.start_time=0.02",
+                      "controller.dcm_walking.reference_window=0.01", "controller.dcm_walking.walk.start_time=0.01",
+                      "controller.dcm_walking.walk.step_duration=0.15", "controller.dcm_walking.walk.end_time=0.1"});
+}
+
 // Both of Mahru's payload hands, each with its own load, estimator state and point mass.
 TEST(Allocation, TwoHandsTickAllocatesNothing) {
   SKIP_WITHOUT_COUNTER();
