@@ -19,9 +19,13 @@ double WrapAngle(double a) { return std::atan2(std::sin(a), std::cos(a)); }
 double Blend(double u) { return u * u * u * (10.0 + u * (-15.0 + 6.0 * u)); }
 double BlendRate(double u) { return 30.0 * u * u * (1.0 - u) * (1.0 - u); }
 
-// The swing lift over u in [0, 1]: 0 at both ends with zero velocity and acceleration, 1 at u = ½.
-double Lift(double u) { return 64.0 * u * u * u * (1.0 - u) * (1.0 - u) * (1.0 - u); }
-double LiftRate(double u) { return 192.0 * u * u * (1.0 - u) * (1.0 - u) * (1.0 - 2.0 * u); }
+// The swing lift over u in [0, 1]: 0 at both ends with zero velocity, 1 at u = ½. It leaves and
+// meets the floor with a finite acceleration (32 in u), not a zero one: near an end the sole is
+// then (1 − u)² from the floor, not (1 − u)³, so a sag or tracking error ε of the real sole moves
+// its contact by √(ε/16h) of the single support rather than ∛(ε/64h). For ε = 0.5 mm and
+// h = 4 cm that is 18 ms of a 0.64 s single support instead of 37 ms (docs/walking.md).
+double Lift(double u) { return 16.0 * u * u * (1.0 - u) * (1.0 - u); }
+double LiftRate(double u) { return 32.0 * u * (1.0 - u) * (1.0 - 2.0 * u); }
 
 Eigen::Vector2d Xy(const Eigen::Vector3d& v) { return v.head<2>(); }
 

@@ -52,8 +52,8 @@ TEST(Walking, MahruWalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
 }
 
 // JVRC-1, whose URDF is not shipped (plants/models/jvrc1.yaml), takes the same ten steps with the
-// same controller (docs/walking.md), its feet within the 1 cm of the acceptance and its ZMP inside
-// the support polygon throughout.
+// same controller (docs/walking.md), its feet within the 1 cm of the acceptance and its ZMP 1 cm
+// inside the support polygon throughout.
 TEST(Walking, Jvrc1WalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
   const std::string jvrc1 = std::string(COUNTERPOISE_SOURCE_DIR) + "/../shared/models/jvrc1/jvrc1.urdf";
   if (!std::filesystem::exists(jvrc1)) GTEST_SKIP() << "JVRC-1 not found: looked for " << jvrc1;
@@ -66,7 +66,7 @@ TEST(Walking, Jvrc1WalksTenStepsOfFifteenCentimetresWhereThePatternPutsThem) {
   const nlohmann::json metrics = nlohmann::json::parse(testing::ReadText(dir / "out/metrics.json"));
   EXPECT_EQ(metrics.at("steps_completed").get<int>(), 10);
   EXPECT_LT(metrics.at("footstep_error_max_m").get<double>(), 0.01);
-  EXPECT_GT(metrics.at("zmp_margin_min_m").get<double>(), 0.0);
+  EXPECT_GE(metrics.at("zmp_margin_min_m").get<double>(), 0.01) << "the acceptance's margin";
 }
 
 }  // namespace
