@@ -3,8 +3,9 @@
 // wrench rows as measurements. The random walk lets the parameters move slowly (a bias drifting,
 // a load settling in the basket) without a window; steps of load are the shared detector's
 // (core/model/payload_math.h, ChangeDetector) on the standardised innovation, so the filter need
-// not forget quickly to follow them: on an alarm the load's part of the state starts again from
-// the broad prior, while the bias, a property of the sensor, keeps its estimate and covariance.
+// not forget quickly to follow them: on an alarm the state is refitted over the samples since the
+// change's onset, the load from the broad prior and the bias, a property of the sensor, from what
+// the filter had of it just before that onset (Restart).
 //
 // The noise variance of each group (force, torque) is estimated from the residuals after each
 // update (plus one sample's worth at the configured sigma), see Update. The update is O(1) a sample
